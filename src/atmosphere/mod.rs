@@ -1,0 +1,1 @@
+//! Atmosphere models (MET, constant density). Work in progress.

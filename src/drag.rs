@@ -1,0 +1,1 @@
+//! Aerodynamic drag. Work in progress.

@@ -1,0 +1,1 @@
+//! JPL DE405/DE421 ephemeris reader. Work in progress.

@@ -1,0 +1,1 @@
+//! WGS-84 geodetic conversions. Work in progress.

@@ -1,0 +1,176 @@
+//! Linear-algebra aliases and the project's rotation conventions, stated once.
+//!
+//! * Matrices named `t_a_to_b` are *frame transformations*: `v_b = t_a_to_b * v_a`.
+//! * Elementary frame rotations (`rot_x`, `rot_y`, `rot_z`) follow the same passive sense:
+//!   `rot_y(θ) = [[cos θ, 0, −sin θ], [0, 1, 0], [sin θ, 0, cos θ]]`.
+//! * [`Quat`] is a Hamilton unit quaternion, scalar first, `q = (s, v)`, whose transformation
+//!   matrix is `T(q) = (s² − |v|²) I + 2 v vᵀ − 2 s [v×]`. For the attitude quaternion
+//!   `q_eiToBody`, `v_body = T(q) v_J2000`. Its kinematics with the body rate ω (body axes,
+//!   wrt J2000) are `q̇ = ½ q ⊗ (0, ω)`. The reference (JEOD) logs the conjugate quaternion.
+
+use nalgebra::{Matrix3, Vector3};
+
+pub type Vec3 = Vector3<f64>;
+pub type Mat3 = Matrix3<f64>;
+
+/// Cross-product matrix: `skew(a) * b == a × b`.
+pub fn skew(a: &Vec3) -> Mat3 {
+    Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
+}
+
+/// Elementary frame rotation about X by `a` (passive).
+pub fn rot_x(a: f64) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    Mat3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
+}
+
+/// Elementary frame rotation about Y by `a` (passive).
+pub fn rot_y(a: f64) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    Mat3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
+}
+
+/// Elementary frame rotation about Z by `a` (passive).
+pub fn rot_z(a: f64) -> Mat3 {
+    let (s, c) = a.sin_cos();
+    Mat3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Hamilton quaternion, scalar first. See the module documentation for the convention.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Quat {
+    pub s: f64,
+    pub v: Vec3,
+}
+
+impl Quat {
+    pub const IDENTITY: Quat = Quat { s: 1.0, v: Vec3::new(0.0, 0.0, 0.0) };
+
+    pub fn new(s: f64, x: f64, y: f64, z: f64) -> Self {
+        Self { s, v: Vec3::new(x, y, z) }
+    }
+
+    pub fn norm(&self) -> f64 {
+        (self.s * self.s + self.v.norm_squared()).sqrt()
+    }
+
+    pub fn normalized(&self) -> Self {
+        let n = self.norm();
+        Self { s: self.s / n, v: self.v / n }
+    }
+
+    pub fn conjugate(&self) -> Self {
+        Self { s: self.s, v: -self.v }
+    }
+
+    /// Hamilton product `self ⊗ o`.
+    pub fn mul(&self, o: &Quat) -> Quat {
+        Quat { s: self.s * o.s - self.v.dot(&o.v), v: self.s * o.v + o.s * self.v + self.v.cross(&o.v) }
+    }
+
+    /// Transformation matrix `T(q) = (s² − |v|²) I + 2 v vᵀ − 2 s [v×]`.
+    pub fn to_transform(&self) -> Mat3 {
+        let v = &self.v;
+        Mat3::identity() * (self.s * self.s - v.norm_squared()) + 2.0 * v * v.transpose()
+            - 2.0 * self.s * skew(v)
+    }
+
+    /// The unit quaternion whose [`Quat::to_transform`] is the orthonormal matrix `t`, with a
+    /// non-negative scalar part (Shepperd's method: pivot on the largest diagonal term, which
+    /// keeps full precision for every attitude).
+    pub fn from_transform(t: &Mat3) -> Quat {
+        // T = Rᵀ where R is the active rotation of q; build q from R.
+        let r = t.transpose();
+        let tr = r.trace();
+        let (s, x, y, z);
+        if tr >= r[(0, 0)] && tr >= r[(1, 1)] && tr >= r[(2, 2)] {
+            let w4 = 2.0 * (1.0 + tr).sqrt();
+            s = w4 / 4.0;
+            x = (r[(2, 1)] - r[(1, 2)]) / w4;
+            y = (r[(0, 2)] - r[(2, 0)]) / w4;
+            z = (r[(1, 0)] - r[(0, 1)]) / w4;
+        } else if r[(0, 0)] >= r[(1, 1)] && r[(0, 0)] >= r[(2, 2)] {
+            let x4 = 2.0 * (1.0 + r[(0, 0)] - r[(1, 1)] - r[(2, 2)]).sqrt();
+            x = x4 / 4.0;
+            s = (r[(2, 1)] - r[(1, 2)]) / x4;
+            y = (r[(0, 1)] + r[(1, 0)]) / x4;
+            z = (r[(0, 2)] + r[(2, 0)]) / x4;
+        } else if r[(1, 1)] >= r[(2, 2)] {
+            let y4 = 2.0 * (1.0 - r[(0, 0)] + r[(1, 1)] - r[(2, 2)]).sqrt();
+            y = y4 / 4.0;
+            s = (r[(0, 2)] - r[(2, 0)]) / y4;
+            x = (r[(0, 1)] + r[(1, 0)]) / y4;
+            z = (r[(1, 2)] + r[(2, 1)]) / y4;
+        } else {
+            let z4 = 2.0 * (1.0 - r[(0, 0)] - r[(1, 1)] + r[(2, 2)]).sqrt();
+            z = z4 / 4.0;
+            s = (r[(1, 0)] - r[(0, 1)]) / z4;
+            x = (r[(0, 2)] + r[(2, 0)]) / z4;
+            y = (r[(1, 2)] + r[(2, 1)]) / z4;
+        }
+        let q = Quat::new(s, x, y, z).normalized();
+        if q.s < 0.0 {
+            Quat { s: -q.s, v: -q.v }
+        } else {
+            q
+        }
+    }
+
+    /// Quaternion rate `q̇ = ½ q ⊗ (0, ω)` for body rate ω in body axes.
+    pub fn derivative(&self, omega_body: &Vec3) -> Quat {
+        let w = Quat { s: 0.0, v: *omega_body };
+        let d = self.mul(&w);
+        Quat { s: 0.5 * d.s, v: 0.5 * d.v }
+    }
+}
+
+/// Angle (rad) of the rotation `a · bᵀ` between two frame transformations: 0 when equal.
+/// Uses the antisymmetric part for small angles (acos loses half the digits near 1).
+pub fn rotation_angle_between(a: &Mat3, b: &Mat3) -> f64 {
+    let d = a * b.transpose();
+    let sin_vec = Vec3::new(d[(1, 2)] - d[(2, 1)], d[(2, 0)] - d[(0, 2)], d[(0, 1)] - d[(1, 0)]) * 0.5;
+    let cos = (d.trace() - 1.0) * 0.5;
+    sin_vec.norm().atan2(cos)
+}
+
+/// Largest absolute element-wise difference between two matrices.
+pub fn max_abs_diff(a: &Mat3, b: &Mat3) -> f64 {
+    (a - b).abs().max()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn elementary_rotations_are_passive() {
+        // Rotating the frame by +90° about Z makes the old X axis appear along −Y.
+        let v = rot_z(std::f64::consts::FRAC_PI_2) * Vec3::x();
+        assert!((v - Vec3::new(0.0, -1.0, 0.0)).norm() < 1e-15);
+        let m = rot_y(0.3);
+        assert_eq!(m[(0, 2)], -(0.3f64).sin());
+    }
+
+    #[test]
+    fn quaternion_matrix_round_trip_and_kinematics() {
+        let q = Quat::new(0.3, -0.5, 0.6, 0.2).normalized();
+        let t = q.to_transform();
+        assert!((t * t.transpose() - Mat3::identity()).abs().max() < 1e-15);
+        let q2 = Quat::from_transform(&t);
+        assert!((q2.s - q.s).abs() < 1e-15 && (q2.v - q.v).norm() < 1e-15);
+        // A rotation about body Z by a small angle changes T by −[δθ×]·T.
+        let w = Vec3::new(0.0, 0.0, 1e-6);
+        let qd = q.derivative(&w);
+        let q_next = Quat { s: q.s + qd.s, v: q.v + qd.v };
+        let t_next = q_next.to_transform();
+        let expected = (Mat3::identity() - skew(&w)) * t;
+        assert!((t_next - expected).abs().max() < 1e-11);
+    }
+
+    #[test]
+    fn rotation_angle_small() {
+        let a = rot_x(0.2) * rot_z(1.0);
+        let b = rot_x(1e-9) * a;
+        assert!((rotation_angle_between(&a, &b) - 1e-9).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,1 @@
+//! Third-body gravitational perturbation. Work in progress.
