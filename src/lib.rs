@@ -4,12 +4,23 @@
 //! composes them from a [`scenario`]; [`fmi2`] is a thin FMI 2.0 co-simulation layer that owns
 //! no physics.
 
+pub mod analytic;
 pub mod atmosphere;
+pub mod attitude;
 pub mod drag;
+pub mod dynamics;
 pub mod ephemeris;
 pub mod geodetic;
+pub mod geodetic_constants;
 pub mod gravity;
+pub mod gravity_torque;
+pub mod integrator;
 pub mod math;
+pub mod outputs;
+pub mod refdata;
 pub mod rnp;
+pub mod scenario;
+pub mod simulation;
 pub mod third_body;
 pub mod time;
+pub mod verify;

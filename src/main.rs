@@ -1,1 +1,196 @@
-fn main() {}
+//! `sixdof` command-line interface.
+
+use anyhow::{bail, Context, Result};
+use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
+use sixdof::scenario::{self, IntegratorKind, Scenario};
+use sixdof::simulation::{DataDir, Simulation};
+use std::path::PathBuf;
+
+#[derive(Parser)]
+#[command(
+    name = "sixdof",
+    version,
+    about = "Verified 6-DOF spacecraft dynamics: the NESC orbital check cases"
+)]
+struct Cli {
+    /// Directory of run-time data files (gravity fields, ephemerides). Default: $SIXDOF_DATA_DIR
+    /// or the project's data/ directory.
+    #[arg(long, global = true)]
+    data_dir: Option<PathBuf>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the embedded cases.
+    Cases,
+    /// Print an embedded case's scenario file (TOML).
+    Show { case: String },
+    /// Run one case or scenario file and write its output rows as CSV.
+    Run(RunArgs),
+    /// Run every case and compare with every reference the project has.
+    Verify(VerifyArgs),
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Embedded case id (see `sixdof cases`).
+    #[arg(
+        long,
+        conflicts_with = "scenario",
+        required_unless_present = "scenario"
+    )]
+    case: Option<String>,
+    /// Scenario file (TOML).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Output CSV file.
+    #[arg(long, short)]
+    out: PathBuf,
+    /// Integration step (RK4) or maximum step (adaptive), s.
+    #[arg(long)]
+    step: Option<f64>,
+    /// Integrator: rk4 or bulirsch-stoer.
+    #[arg(long)]
+    integrator: Option<String>,
+    /// Duration, s.
+    #[arg(long)]
+    duration: Option<f64>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+#[derive(clap::Args)]
+struct VerifyArgs {
+    /// Verify one case only.
+    #[arg(long)]
+    case: Option<String>,
+    /// Output folder for the report.
+    #[arg(long, default_value = "target/verify")]
+    out: PathBuf,
+}
+
+fn load_scenario(case: &Option<String>, file: &Option<PathBuf>) -> Result<Scenario> {
+    if let Some(id) = case {
+        return Ok(scenario::case(id)?);
+    }
+    let path = file.as_ref().expect("clap requires --case or --scenario");
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read scenario file {}", path.display()))?;
+    Ok(Scenario::from_toml(&text, &path.display().to_string())?)
+}
+
+fn progress_bar(total: f64, quiet: bool) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(total.max(1.0) as u64);
+    pb.set_style(
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} s  {elapsed_precise} (eta {eta})",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    pb
+}
+
+fn run(args: RunArgs, data: &DataDir) -> Result<()> {
+    let mut sc = load_scenario(&args.case, &args.scenario)?;
+    if let Some(h) = args.step {
+        sc.integrator.step_s = h;
+    }
+    if let Some(k) = &args.integrator {
+        sc.integrator.kind = IntegratorKind::parse(k).map_err(anyhow::Error::msg)?;
+    }
+    if let Some(d) = args.duration {
+        sc.run.duration_s = d;
+    }
+    sc.validate()?;
+    // Open the output first: an unwritable path fails before an 8-hour run, not after it.
+    let file = std::fs::File::create(&args.out)
+        .with_context(|| format!("cannot write {}", args.out.display()))?;
+    let w = std::io::BufWriter::new(file);
+    if sc.constants_only {
+        sixdof::verify::write_constants_csv(w, &sc)
+            .with_context(|| format!("writing {}", args.out.display()))?;
+        return Ok(());
+    }
+    let mut sim = Simulation::new(&sc, data)?;
+    let pb = progress_bar(sc.run.duration_s, args.quiet);
+    pb.set_prefix(format!("case {}", sc.name));
+    let rows = sim.run(|t| pb.set_position(t as u64))?;
+    pb.finish_and_clear();
+    sixdof::outputs::write_csv(w, &rows)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    if !args.quiet {
+        eprintln!("wrote {} rows to {}", rows.len(), args.out.display());
+    }
+    Ok(())
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let data = cli
+        .data_dir
+        .clone()
+        .map(DataDir)
+        .unwrap_or_else(DataDir::default_for_cli);
+    let result = match cli.command {
+        Command::Cases => {
+            for (id, _) in scenario::CASES {
+                match scenario::case(id) {
+                    Ok(sc) => println!("{id:<11} {}", sc.description),
+                    Err(e) => println!("{id:<11} (invalid: {e})"),
+                }
+            }
+            Ok(())
+        }
+        Command::Show { case } => scenario::case(&case)
+            .map(|_| {
+                let (_, text) = scenario::CASES
+                    .iter()
+                    .find(|(n, _)| n.eq_ignore_ascii_case(&case))
+                    .expect("found");
+                print!("{text}");
+            })
+            .map_err(anyhow::Error::from),
+        Command::Run(args) => run(args, &data),
+        Command::Verify(args) => verify(args, &data),
+    };
+    if let Err(e) = result {
+        // One line: the chain of causes joined.
+        let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+        eprintln!("sixdof: error: {}", msg.join(": "));
+        std::process::exit(1);
+    }
+}
+
+fn verify(args: VerifyArgs, data: &DataDir) -> Result<()> {
+    let ids: Vec<String> = match &args.case {
+        Some(c) => {
+            scenario::case(c)?;
+            vec![c.clone()]
+        }
+        None => scenario::CASES.iter().map(|(n, _)| n.to_string()).collect(),
+    };
+    let pb = progress_bar(ids.len() as f64, false);
+    pb.set_prefix("verify");
+    let mut results = Vec::new();
+    for id in &ids {
+        pb.set_message(id.clone());
+        results.push(sixdof::verify::verify_case(id, data));
+        pb.inc(1);
+    }
+    pb.finish_and_clear();
+    let failed = sixdof::verify::print_table(&results);
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create {}", args.out.display()))?;
+    if failed > 0 {
+        bail!("{failed} check(s) failed");
+    }
+    Ok(())
+}

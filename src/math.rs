@@ -44,10 +44,16 @@ pub struct Quat {
 }
 
 impl Quat {
-    pub const IDENTITY: Quat = Quat { s: 1.0, v: Vec3::new(0.0, 0.0, 0.0) };
+    pub const IDENTITY: Quat = Quat {
+        s: 1.0,
+        v: Vec3::new(0.0, 0.0, 0.0),
+    };
 
     pub fn new(s: f64, x: f64, y: f64, z: f64) -> Self {
-        Self { s, v: Vec3::new(x, y, z) }
+        Self {
+            s,
+            v: Vec3::new(x, y, z),
+        }
     }
 
     pub fn norm(&self) -> f64 {
@@ -56,16 +62,25 @@ impl Quat {
 
     pub fn normalized(&self) -> Self {
         let n = self.norm();
-        Self { s: self.s / n, v: self.v / n }
+        Self {
+            s: self.s / n,
+            v: self.v / n,
+        }
     }
 
     pub fn conjugate(&self) -> Self {
-        Self { s: self.s, v: -self.v }
+        Self {
+            s: self.s,
+            v: -self.v,
+        }
     }
 
     /// Hamilton product `self ⊗ o`.
     pub fn mul(&self, o: &Quat) -> Quat {
-        Quat { s: self.s * o.s - self.v.dot(&o.v), v: self.s * o.v + o.s * self.v + self.v.cross(&o.v) }
+        Quat {
+            s: self.s * o.s - self.v.dot(&o.v),
+            v: self.s * o.v + o.s * self.v + self.v.cross(&o.v),
+        }
     }
 
     /// Transformation matrix `T(q) = (s² − |v|²) I + 2 v vᵀ − 2 s [v×]`.
@@ -118,9 +133,15 @@ impl Quat {
 
     /// Quaternion rate `q̇ = ½ q ⊗ (0, ω)` for body rate ω in body axes.
     pub fn derivative(&self, omega_body: &Vec3) -> Quat {
-        let w = Quat { s: 0.0, v: *omega_body };
+        let w = Quat {
+            s: 0.0,
+            v: *omega_body,
+        };
         let d = self.mul(&w);
-        Quat { s: 0.5 * d.s, v: 0.5 * d.v }
+        Quat {
+            s: 0.5 * d.s,
+            v: 0.5 * d.v,
+        }
     }
 }
 
@@ -128,7 +149,11 @@ impl Quat {
 /// Uses the antisymmetric part for small angles (acos loses half the digits near 1).
 pub fn rotation_angle_between(a: &Mat3, b: &Mat3) -> f64 {
     let d = a * b.transpose();
-    let sin_vec = Vec3::new(d[(1, 2)] - d[(2, 1)], d[(2, 0)] - d[(0, 2)], d[(0, 1)] - d[(1, 0)]) * 0.5;
+    let sin_vec = Vec3::new(
+        d[(1, 2)] - d[(2, 1)],
+        d[(2, 0)] - d[(0, 2)],
+        d[(0, 1)] - d[(1, 0)],
+    ) * 0.5;
     let cos = (d.trace() - 1.0) * 0.5;
     sin_vec.norm().atan2(cos)
 }
@@ -161,7 +186,10 @@ mod tests {
         // A rotation about body Z by a small angle changes T by −[δθ×]·T.
         let w = Vec3::new(0.0, 0.0, 1e-6);
         let qd = q.derivative(&w);
-        let q_next = Quat { s: q.s + qd.s, v: q.v + qd.v };
+        let q_next = Quat {
+            s: q.s + qd.s,
+            v: q.v + qd.v,
+        };
         let t_next = q_next.to_transform();
         let expected = (Mat3::identity() - skew(&w)) * t;
         assert!((t_next - expected).abs().max() < 1e-11);

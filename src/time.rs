@@ -49,10 +49,7 @@ impl CalendarDate {
     /// Seconds since J2000 (JD 2451545.0) in the same scale as the calendar reading.
     pub fn seconds_since_j2000(&self) -> f64 {
         let days = self.jd_at_midnight() - JD_J2000; // exact: both are half-integers
-        days * SECONDS_PER_DAY
-            + self.hour as f64 * 3600.0
-            + self.minute as f64 * 60.0
-            + self.second
+        days * SECONDS_PER_DAY + self.hour as f64 * 3600.0 + self.minute as f64 * 60.0 + self.second
     }
 
     /// Validate field ranges; returns a message naming the bad field.
@@ -130,22 +127,57 @@ mod tests {
     #[test]
     fn nesc_epoch_julian_date() {
         // 2007-11-20 00:00 is JD 2454424.5 (USNO calendar converter).
-        let d = CalendarDate { year: 2007, month: 11, day: 20, hour: 0, minute: 0, second: 0.0 };
+        let d = CalendarDate {
+            year: 2007,
+            month: 11,
+            day: 20,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        };
         assert_eq!(d.jd_at_midnight(), 2_454_424.5);
         assert_eq!(d.seconds_since_j2000(), 2879.5 * 86_400.0);
         // J2000 itself.
-        let j = CalendarDate { year: 2000, month: 1, day: 1, hour: 12, minute: 0, second: 0.0 };
+        let j = CalendarDate {
+            year: 2000,
+            month: 1,
+            day: 1,
+            hour: 12,
+            minute: 0,
+            second: 0.0,
+        };
         assert_eq!(j.seconds_since_j2000(), 0.0);
         // A date before 1900-03 and a leap day exercise the Gregorian rules.
-        let l = CalendarDate { year: 2000, month: 2, day: 29, hour: 0, minute: 0, second: 0.0 };
+        let l = CalendarDate {
+            year: 2000,
+            month: 2,
+            day: 29,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        };
         assert_eq!(l.jd_at_midnight(), 2_451_603.5);
-        let o = CalendarDate { year: 1858, month: 11, day: 17, hour: 0, minute: 0, second: 0.0 };
+        let o = CalendarDate {
+            year: 1858,
+            month: 11,
+            day: 17,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        };
         assert_eq!(o.jd_at_midnight(), 2_400_000.5); // MJD 0
     }
 
     #[test]
     fn scale_offsets() {
-        let d = CalendarDate { year: 2007, month: 11, day: 20, hour: 0, minute: 0, second: 0.0 };
+        let d = CalendarDate {
+            year: 2007,
+            month: 11,
+            day: 20,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        };
         let tm = TimeModel::new(&d, 32.0, 32.469);
         let utc = tm.utc_j2000_s(10.0);
         assert_eq!(tm.tai_j2000_s(10.0) - utc, 32.0);
@@ -155,7 +187,14 @@ mod tests {
 
     #[test]
     fn calendar_validation_names_field() {
-        let d = CalendarDate { year: 2007, month: 13, day: 20, hour: 0, minute: 0, second: 0.0 };
+        let d = CalendarDate {
+            year: 2007,
+            month: 13,
+            day: 20,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        };
         assert!(d.validate().unwrap_err().contains("month"));
     }
 }

@@ -1,0 +1,37 @@
+//! Gravity-gradient torque.
+
+use crate::math::{Mat3, Vec3};
+
+/// Spherical-Earth gravity-gradient torque about the CoM, body axes:
+/// τ = 3μ/r³ · (r̂ × I r̂), with r the CoM position in body axes.
+pub fn spherical_earth_torque(r_body_m: &Vec3, mu: f64, inertia_kg_m2: &Mat3) -> Vec3 {
+    let r2 = r_body_m.norm_squared();
+    let r = r2.sqrt();
+    let u = r_body_m / r;
+    3.0 * mu / (r2 * r) * u.cross(&(inertia_kg_m2 * u))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn torque_vanishes_on_principal_axes_and_matches_small_angle() {
+        let i = Mat3::from_diagonal(&Vec3::new(500.0, 12_250.0, 12_250.0));
+        let mu = 3.986004415e14;
+        let r = 6.8e6;
+        // Long axis along the radius: equilibrium.
+        assert!(spherical_earth_torque(&Vec3::new(r, 0.0, 0.0), mu, &i).norm() < 1e-20);
+        // Pitched by a small θ about Y: τ_y = −3 n² (I_zz − I_xx) θ (restoring, with n² = μ/r³).
+        let th: f64 = 1e-4;
+        let rb = Vec3::new(r * th.cos(), 0.0, r * th.sin());
+        let tq = spherical_earth_torque(&rb, mu, &i);
+        let n2 = mu / r.powi(3);
+        let expect = -3.0 * n2 * (12_250.0 - 500.0) * th.sin() * th.cos();
+        assert!(
+            (tq.y - expect).abs() < 1e-12 * expect.abs(),
+            "{} vs {expect}",
+            tq.y
+        );
+    }
+}

@@ -1,0 +1,283 @@
+//! The output quantities of a run and their single column table.
+//!
+//! [`COLUMNS`] is the one list of output names (NESC check-case variable names, AIAA S-119 style,
+//! SI units), units and descriptions: the CSV writer, the FMI variable table and the generated
+//! `modelDescription.xml` all read it, so they cannot drift apart.
+
+use std::io::Write;
+
+/// Every output quantity at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Outputs {
+    pub time_s: f64,
+    pub r_j2000_m: [f64; 3],
+    pub v_j2000_m_s: [f64; 3],
+    /// Total acceleration of the CoM, J2000.
+    pub accel_j2000_m_s2: [f64; 3],
+    /// Gravitational part of the acceleration (Earth + third bodies), J2000.
+    pub grav_j2000_m_s2: [f64; 3],
+    pub r_fixed_m: [f64; 3],
+    pub semi_major_axis_m: f64,
+    pub gast_rad: f64,
+    pub latitude_rad: f64,
+    pub longitude_rad: f64,
+    pub altitude_m: f64,
+    pub density_kg_m3: f64,
+    pub temperature_k: f64,
+    /// Roll, pitch, yaw of the body relative to LVLH.
+    pub euler_lvlh_rad: [f64; 3],
+    /// Roll, pitch, yaw of the body relative to J2000.
+    pub euler_j2000_rad: [f64; 3],
+    pub w_body_rad_s: [f64; 3],
+    /// q_eiToBody (s, x, y, z).
+    pub q_j2000_to_body: [f64; 4],
+}
+
+/// One output column: name, unit (FMI unit name), description, accessor.
+pub struct Column {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub description: &'static str,
+    pub get: fn(&Outputs) -> f64,
+}
+
+macro_rules! col {
+    ($name:literal, $unit:literal, $desc:literal, |$o:ident| $e:expr) => {
+        Column {
+            name: $name,
+            unit: $unit,
+            description: $desc,
+            get: |$o: &Outputs| $e,
+        }
+    };
+}
+
+/// All output columns, in CSV order (`time` first).
+pub static COLUMNS: &[Column] = &[
+    col!(
+        "time",
+        "s",
+        "Simulation time since the scenario epoch",
+        |o| o.time_s
+    ),
+    col!("eiPosition_m_X", "m", "CoM position, J2000, X", |o| o
+        .r_j2000_m[0]),
+    col!("eiPosition_m_Y", "m", "CoM position, J2000, Y", |o| o
+        .r_j2000_m[1]),
+    col!("eiPosition_m_Z", "m", "CoM position, J2000, Z", |o| o
+        .r_j2000_m[2]),
+    col!("eiVelocity_m_s_X", "m/s", "CoM velocity, J2000, X", |o| o
+        .v_j2000_m_s[0]),
+    col!("eiVelocity_m_s_Y", "m/s", "CoM velocity, J2000, Y", |o| o
+        .v_j2000_m_s[1]),
+    col!("eiVelocity_m_s_Z", "m/s", "CoM velocity, J2000, Z", |o| o
+        .v_j2000_m_s[2]),
+    col!(
+        "eiAccel_m_s2_X",
+        "m/s2",
+        "Total CoM acceleration, J2000, X",
+        |o| o.accel_j2000_m_s2[0]
+    ),
+    col!(
+        "eiAccel_m_s2_Y",
+        "m/s2",
+        "Total CoM acceleration, J2000, Y",
+        |o| o.accel_j2000_m_s2[1]
+    ),
+    col!(
+        "eiAccel_m_s2_Z",
+        "m/s2",
+        "Total CoM acceleration, J2000, Z",
+        |o| o.accel_j2000_m_s2[2]
+    ),
+    col!(
+        "eiGravitation_m_s2_X",
+        "m/s2",
+        "Gravitational acceleration, J2000, X",
+        |o| o.grav_j2000_m_s2[0]
+    ),
+    col!(
+        "eiGravitation_m_s2_Y",
+        "m/s2",
+        "Gravitational acceleration, J2000, Y",
+        |o| o.grav_j2000_m_s2[1]
+    ),
+    col!(
+        "eiGravitation_m_s2_Z",
+        "m/s2",
+        "Gravitational acceleration, J2000, Z",
+        |o| o.grav_j2000_m_s2[2]
+    ),
+    col!("gePosition_m_X", "m", "CoM position, Earth-fixed, X", |o| o
+        .r_fixed_m[0]),
+    col!("gePosition_m_Y", "m", "CoM position, Earth-fixed, Y", |o| o
+        .r_fixed_m[1]),
+    col!("gePosition_m_Z", "m", "CoM position, Earth-fixed, Z", |o| o
+        .r_fixed_m[2]),
+    col!(
+        "semiMajorAxis_m",
+        "m",
+        "Osculating semi-major axis (vis-viva, point-mass mu)",
+        |o| o.semi_major_axis_m
+    ),
+    col!(
+        "gast_rad",
+        "rad",
+        "Greenwich apparent sidereal angle",
+        |o| o.gast_rad
+    ),
+    col!("latitude_rad", "rad", "Geodetic latitude (WGS-84)", |o| o
+        .latitude_rad),
+    col!("longitude_rad", "rad", "Longitude, east positive", |o| o
+        .longitude_rad),
+    col!(
+        "altitudeMsl_m",
+        "m",
+        "Geodetic altitude above the WGS-84 ellipsoid",
+        |o| o.altitude_m
+    ),
+    col!(
+        "airDensity_kg_m3",
+        "kg/m3",
+        "Atmospheric density at the CoM",
+        |o| o.density_kg_m3
+    ),
+    col!(
+        "ambientTemperature_dgK",
+        "K",
+        "Atmospheric temperature at the CoM",
+        |o| o.temperature_k
+    ),
+    col!(
+        "eulerAngle_rad_Roll",
+        "rad",
+        "Roll of the body relative to LVLH",
+        |o| o.euler_lvlh_rad[0]
+    ),
+    col!(
+        "eulerAngle_rad_Pitch",
+        "rad",
+        "Pitch of the body relative to LVLH",
+        |o| o.euler_lvlh_rad[1]
+    ),
+    col!(
+        "eulerAngle_rad_Yaw",
+        "rad",
+        "Yaw of the body relative to LVLH",
+        |o| o.euler_lvlh_rad[2]
+    ),
+    col!(
+        "eulerAngleWrtEi_rad_Roll",
+        "rad",
+        "Roll of the body relative to J2000",
+        |o| o.euler_j2000_rad[0]
+    ),
+    col!(
+        "eulerAngleWrtEi_rad_Pitch",
+        "rad",
+        "Pitch of the body relative to J2000",
+        |o| o.euler_j2000_rad[1]
+    ),
+    col!(
+        "eulerAngleWrtEi_rad_Yaw",
+        "rad",
+        "Yaw of the body relative to J2000",
+        |o| o.euler_j2000_rad[2]
+    ),
+    col!(
+        "bodyAngularVelocityWrtEi_rad_s_Roll",
+        "rad/s",
+        "Body rate wrt J2000, body X",
+        |o| o.w_body_rad_s[0]
+    ),
+    col!(
+        "bodyAngularVelocityWrtEi_rad_s_Pitch",
+        "rad/s",
+        "Body rate wrt J2000, body Y",
+        |o| o.w_body_rad_s[1]
+    ),
+    col!(
+        "bodyAngularVelocityWrtEi_rad_s_Yaw",
+        "rad/s",
+        "Body rate wrt J2000, body Z",
+        |o| o.w_body_rad_s[2]
+    ),
+    col!(
+        "q_eiToBody_s",
+        "1",
+        "Attitude quaternion J2000 to body (Hamilton, scalar)",
+        |o| o.q_j2000_to_body[0]
+    ),
+    col!(
+        "q_eiToBody_x",
+        "1",
+        "Attitude quaternion J2000 to body, x",
+        |o| o.q_j2000_to_body[1]
+    ),
+    col!(
+        "q_eiToBody_y",
+        "1",
+        "Attitude quaternion J2000 to body, y",
+        |o| o.q_j2000_to_body[2]
+    ),
+    col!(
+        "q_eiToBody_z",
+        "1",
+        "Attitude quaternion J2000 to body, z",
+        |o| o.q_j2000_to_body[3]
+    ),
+];
+
+/// Index of a column by name.
+pub fn column_index(name: &str) -> Option<usize> {
+    COLUMNS.iter().position(|c| c.name == name)
+}
+
+/// Writes rows as CSV with the column table's header. Values use Rust's shortest round-trip
+/// formatting, so a CSV read back gives the same f64 bit for bit.
+pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> std::io::Result<()> {
+    let header: Vec<&str> = COLUMNS.iter().map(|c| c.name).collect();
+    writeln!(w, "{}", header.join(","))?;
+    let mut line = String::with_capacity(1024);
+    for o in rows {
+        line.clear();
+        for (i, c) in COLUMNS.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            line.push_str(&format!("{:?}", (c.get)(o)));
+        }
+        writeln!(w, "{line}")?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique() {
+        let mut names: Vec<_> = COLUMNS.iter().map(|c| c.name).collect();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), COLUMNS.len());
+    }
+
+    #[test]
+    fn csv_round_trips_values() {
+        let o = Outputs {
+            time_s: 60.0,
+            r_j2000_m: [0.1 + 0.2, -1e-300, 5.0],
+            ..Default::default()
+        };
+        let mut buf = Vec::new();
+        write_csv(&mut buf, &[o]).unwrap();
+        let text = String::from_utf8(buf).unwrap();
+        let line = text.lines().nth(1).unwrap();
+        let vals: Vec<f64> = line.split(',').map(|s| s.parse().unwrap()).collect();
+        assert_eq!(vals[1], 0.1 + 0.2);
+        assert_eq!(vals[2], -1e-300);
+        assert_eq!(vals.len(), COLUMNS.len());
+    }
+}

@@ -1,0 +1,662 @@
+//! Scenario description (TOML) and the embedded library of the NESC orbital cases.
+//!
+//! Every field has the NESC default where the scenario book gives one, so a case file states only
+//! what makes the case. Unknown keys are errors (`deny_unknown_fields`): a misspelt model switch
+//! must never silently run a different scenario.
+
+use crate::attitude::{EulerAngles, EulerSequence, InitialRate};
+use crate::time::CalendarDate;
+use serde::{Deserialize, Serialize};
+
+/// Point-mass μ of the Earth measured from the reference rows (|a|·r² constant to 11 digits).
+pub const MU_EARTH_REFERENCE: f64 = 3.986004415e14;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Case 1 only: log the Earth constants at 0 and the final time; no vehicle is flown.
+    #[serde(default)]
+    pub constants_only: bool,
+    #[serde(default)]
+    pub time: TimeSpec,
+    #[serde(default)]
+    pub run: RunSpec,
+    #[serde(default)]
+    pub integrator: IntegratorSpec,
+    #[serde(default)]
+    pub earth: EarthSpec,
+    #[serde(default)]
+    pub vehicle: VehicleSpec,
+    #[serde(default)]
+    pub orbit: OrbitSpec,
+    #[serde(default)]
+    pub attitude: AttitudeSpec,
+    #[serde(default)]
+    pub gravity: GravitySpec,
+    #[serde(default)]
+    pub third_body: ThirdBodySpec,
+    #[serde(default)]
+    pub atmosphere: AtmosphereSpec,
+    #[serde(default)]
+    pub drag: DragSpec,
+    #[serde(default)]
+    pub loads: Vec<LoadSpec>,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TimeSpec {
+    pub epoch_utc: CalendarDate,
+    pub tai_minus_utc_s: f64,
+    pub tai_minus_ut1_s: f64,
+}
+
+impl Default for TimeSpec {
+    fn default() -> Self {
+        Self {
+            epoch_utc: CalendarDate {
+                year: 2007,
+                month: 11,
+                day: 20,
+                hour: 0,
+                minute: 0,
+                second: 0.0,
+            },
+            tai_minus_utc_s: 32.0,
+            tai_minus_ut1_s: 32.469,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunSpec {
+    pub duration_s: f64,
+    pub output_interval_s: f64,
+}
+
+impl Default for RunSpec {
+    fn default() -> Self {
+        Self {
+            duration_s: 28_800.0,
+            output_interval_s: 60.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum IntegratorKind {
+    /// Classical 4th-order Runge–Kutta at a fixed step (the reference's integrator).
+    Rk4,
+    /// Gragg–Bulirsch–Stoer extrapolation with step-size and order control.
+    BulirschStoer,
+}
+
+impl IntegratorKind {
+    pub fn parse(s: &str) -> Result<Self, String> {
+        match s {
+            "rk4" => Ok(Self::Rk4),
+            "bulirsch-stoer" | "gbs" | "adaptive" => Ok(Self::BulirschStoer),
+            _ => Err(format!(
+                "unknown integrator '{s}' (expected rk4 or bulirsch-stoer)"
+            )),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegratorSpec {
+    pub kind: IntegratorKind,
+    /// Fixed step (RK4) or maximum step (adaptive), seconds.
+    pub step_s: f64,
+    /// Adaptive only: relative and absolute tolerances on the state.
+    pub rel_tol: f64,
+    pub abs_tol: f64,
+}
+
+impl Default for IntegratorSpec {
+    fn default() -> Self {
+        Self {
+            kind: IntegratorKind::Rk4,
+            step_s: 0.03125,
+            rel_tol: 1e-13,
+            abs_tol: 1e-9,
+        }
+    }
+}
+
+/// When the Earth orientation (precession–nutation) is refreshed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Scheduling {
+    /// As the reference ran: precession–nutation every 60 s, axial rotation every derivative
+    /// call; atmosphere once per integration step.
+    Reference,
+    /// Every model evaluated at every derivative call.
+    Continuous,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EarthSpec {
+    /// μ of the point-mass Earth (and of the central term unless the field's own is chosen).
+    pub mu_m3_s2: f64,
+    pub scheduling: Scheduling,
+    /// Interval of the precession–nutation refresh in reference scheduling, seconds.
+    pub rnp_interval_s: f64,
+    pub polar_motion: bool,
+}
+
+impl Default for EarthSpec {
+    fn default() -> Self {
+        Self {
+            mu_m3_s2: MU_EARTH_REFERENCE,
+            scheduling: Scheduling::Reference,
+            rnp_interval_s: 60.0,
+            polar_motion: false,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VehicleSpec {
+    pub name: String,
+    pub mass_kg: f64,
+    /// Centre of mass in the structural frame, metres.
+    pub cm_structural_m: [f64; 3],
+    /// Inertia tensor about the centre of mass, structural axes, kg·m².
+    pub inertia_kg_m2: [[f64; 3]; 3],
+}
+
+impl VehicleSpec {
+    pub fn station() -> Self {
+        Self {
+            name: "ISS-like station".into(),
+            mass_kg: 400_000.0,
+            cm_structural_m: [-3.0, -1.5, 4.0],
+            inertia_kg_m2: [
+                [1.02e8, -6.96e6, -5.48e6],
+                [-6.96e6, 0.91e8, 5.90e5],
+                [-5.48e6, 5.90e5, 1.64e8],
+            ],
+        }
+    }
+}
+
+impl Default for VehicleSpec {
+    fn default() -> Self {
+        Self::station()
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OrbitSpec {
+    pub position_j2000_m: [f64; 3],
+    pub velocity_j2000_m_s: [f64; 3],
+}
+
+impl OrbitSpec {
+    pub fn circular() -> Self {
+        Self {
+            position_j2000_m: [-4_292_653.41, 955_168.47, 5_139_356.57],
+            velocity_j2000_m_s: [109.649663, -7_527.726490, 1_484.521489],
+        }
+    }
+    pub fn elliptical() -> Self {
+        Self {
+            position_j2000_m: [-4_315_967.74, 960_356.20, 5_167_269.53],
+            velocity_j2000_m_s: [129.091037, -7_491.513855, 1_452.515654],
+        }
+    }
+}
+
+impl Default for OrbitSpec {
+    fn default() -> Self {
+        Self::circular()
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AttitudeSpec {
+    /// Euler sequence of the initial attitude relative to LVLH (and of the Euler outputs).
+    pub sequence: EulerSequence,
+    pub roll_deg: f64,
+    pub pitch_deg: f64,
+    pub yaw_deg: f64,
+    pub rate: InitialRate,
+    /// For `lvlh-plus-extra`: body rate relative to LVLH in body axes, deg/s.
+    #[serde(default)]
+    pub extra_rate_body_deg_s: [f64; 3],
+}
+
+impl AttitudeSpec {
+    pub fn angles_rad(&self) -> EulerAngles {
+        EulerAngles {
+            roll: self.roll_deg.to_radians(),
+            pitch: self.pitch_deg.to_radians(),
+            yaw: self.yaw_deg.to_radians(),
+        }
+    }
+}
+
+impl Default for AttitudeSpec {
+    /// TEA: yaw-pitch-roll, pitch −11.6°, LVLH rate.
+    fn default() -> Self {
+        Self {
+            sequence: EulerSequence::YawPitchRoll,
+            roll_deg: 0.0,
+            pitch_deg: -11.6,
+            yaw_deg: 0.0,
+            rate: InitialRate::Lvlh,
+            extra_rate_body_deg_s: [0.0; 3],
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GravityModelKind {
+    PointMass,
+    SphericalHarmonics,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GravitySpec {
+    pub model: GravityModelKind,
+    /// ICGEM file name (looked up in the data directory) for spherical harmonics.
+    pub field: String,
+    pub degree: usize,
+    pub order: usize,
+    /// Gravity-gradient torque on the vehicle.
+    pub gravity_gradient_torque: bool,
+}
+
+impl Default for GravitySpec {
+    fn default() -> Self {
+        Self {
+            model: GravityModelKind::PointMass,
+            field: "earth_GEMT1.gfc".into(),
+            degree: 0,
+            order: 0,
+            gravity_gradient_torque: false,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ThirdBodySpec {
+    pub sun: bool,
+    pub moon: bool,
+    /// Ephemeris file name in the data directory.
+    pub ephemeris: String,
+}
+
+impl Default for ThirdBodySpec {
+    fn default() -> Self {
+        Self {
+            sun: false,
+            moon: false,
+            ephemeris: "de405_1990_2060.bin".into(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AtmosphereModelKind {
+    None,
+    Met,
+    Constant,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct AtmosphereSpec {
+    pub model: AtmosphereModelKind,
+    /// Solar flux F10.7 and its 81-day mean, solar flux units; geomagnetic Ap.
+    pub f107: f64,
+    pub f107_avg: f64,
+    pub ap: f64,
+    /// Density of the constant model, kg/m³.
+    pub density_kg_m3: f64,
+}
+
+impl Default for AtmosphereSpec {
+    fn default() -> Self {
+        Self {
+            model: AtmosphereModelKind::None,
+            f107: 128.8,
+            f107_avg: 128.8,
+            ap: 15.7,
+            density_kg_m3: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct DragSpec {
+    pub enabled: bool,
+    pub cd: f64,
+    pub area_m2: f64,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LoadKind {
+    Force,
+    Torque,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LoadFrame {
+    /// Body axes (= structural axes: the body frame is the structural frame moved to the CoM).
+    Body,
+    Structural,
+    J2000,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LoadSpec {
+    pub kind: LoadKind,
+    pub frame: LoadFrame,
+    /// N or N·m.
+    pub value: [f64; 3],
+    pub start_s: f64,
+    pub end_s: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Euler sequence of the `eulerAngle*` outputs; defaults to the attitude's sequence.
+    pub euler_sequence: Option<EulerSequence>,
+}
+
+/// A scenario error: names the scenario (or file) and what is wrong.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum ScenarioError {
+    #[error("unknown case '{0}' (run `sixdof cases` for the list)")]
+    UnknownCase(String),
+    #[error("{source_name}: {message}")]
+    Parse {
+        source_name: String,
+        message: String,
+    },
+    #[error("scenario '{scenario}': {message}")]
+    Invalid { scenario: String, message: String },
+}
+
+impl Scenario {
+    /// Parse TOML; errors carry the line and column of the problem.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
+        let sc: Scenario = toml::from_str(text).map_err(|e| {
+            let msg = e.message().to_string();
+            let loc = e
+                .span()
+                .map(|s| {
+                    let before = &text[..s.start.min(text.len())];
+                    let line = before.matches('\n').count() + 1;
+                    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                    format!("line {line}, column {col}: ")
+                })
+                .unwrap_or_default();
+            ScenarioError::Parse {
+                source_name: source_name.to_string(),
+                message: format!("{loc}{msg}"),
+            }
+        })?;
+        sc.validate()?;
+        Ok(sc)
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("scenario serialises")
+    }
+
+    /// Checks values (finite, positive where they must be, step divides the output interval).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let bad = |m: String| ScenarioError::Invalid {
+            scenario: self.name.clone(),
+            message: m,
+        };
+        self.time
+            .epoch_utc
+            .validate()
+            .map_err(|m| bad(format!("time.epoch_utc: {m}")))?;
+        let finite = |name: &str, vals: &[f64]| -> Result<(), ScenarioError> {
+            if vals.iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(bad(format!("{name} must be finite, got {vals:?}")))
+            }
+        };
+        finite(
+            "time offsets",
+            &[self.time.tai_minus_utc_s, self.time.tai_minus_ut1_s],
+        )?;
+        finite("orbit.position_j2000_m", &self.orbit.position_j2000_m)?;
+        finite("orbit.velocity_j2000_m_s", &self.orbit.velocity_j2000_m_s)?;
+        finite("vehicle.cm_structural_m", &self.vehicle.cm_structural_m)?;
+        for row in &self.vehicle.inertia_kg_m2 {
+            finite("vehicle.inertia_kg_m2", row)?;
+        }
+        finite(
+            "attitude",
+            &[
+                self.attitude.roll_deg,
+                self.attitude.pitch_deg,
+                self.attitude.yaw_deg,
+            ],
+        )?;
+        finite(
+            "attitude.extra_rate_body_deg_s",
+            &self.attitude.extra_rate_body_deg_s,
+        )?;
+        if !(self.run.duration_s.is_finite() && self.run.duration_s >= 0.0) {
+            return Err(bad(format!(
+                "run.duration_s must be ≥ 0, got {}",
+                self.run.duration_s
+            )));
+        }
+        let h = self.integrator.step_s;
+        let dt = self.run.output_interval_s;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(bad(format!("run.output_interval_s must be > 0, got {dt}")));
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(bad(format!("integrator.step_s must be > 0, got {h}")));
+        }
+        if self.integrator.kind == IntegratorKind::Rk4 {
+            let n = dt / h;
+            if (n - n.round()).abs() > 1e-9 * n.max(1.0) {
+                return Err(bad(format!(
+                    "integrator.step_s {h} does not divide run.output_interval_s {dt}"
+                )));
+            }
+        }
+        if !(self.integrator.rel_tol > 0.0 && self.integrator.abs_tol > 0.0) {
+            return Err(bad("integrator tolerances must be > 0".into()));
+        }
+        if !self.constants_only {
+            if !(self.vehicle.mass_kg.is_finite() && self.vehicle.mass_kg > 0.0) {
+                return Err(bad(format!(
+                    "vehicle.mass_kg must be > 0, got {}",
+                    self.vehicle.mass_kg
+                )));
+            }
+            let i = crate::dynamics::inertia_matrix(&self.vehicle.inertia_kg_m2);
+            if (i - i.transpose()).abs().max() > 1e-9 * i.abs().max() {
+                return Err(bad("vehicle.inertia_kg_m2 is not symmetric".into()));
+            }
+            if i.cholesky().is_none() {
+                return Err(bad("vehicle.inertia_kg_m2 is not positive definite".into()));
+            }
+            let r = nalgebra::Vector3::from(self.orbit.position_j2000_m);
+            if r.norm() < 6.0e6 {
+                return Err(bad(format!(
+                    "orbit.position_j2000_m is inside the Earth (|r| = {} m)",
+                    r.norm()
+                )));
+            }
+        }
+        if !(self.earth.mu_m3_s2 > 0.0) || !(self.earth.rnp_interval_s > 0.0) {
+            return Err(bad(
+                "earth.mu_m3_s2 and earth.rnp_interval_s must be > 0".into()
+            ));
+        }
+        if self.gravity.model == GravityModelKind::SphericalHarmonics
+            && self.gravity.order > self.gravity.degree
+        {
+            return Err(bad(format!(
+                "gravity.order {} exceeds gravity.degree {}",
+                self.gravity.order, self.gravity.degree
+            )));
+        }
+        if self.atmosphere.model == AtmosphereModelKind::Constant
+            && !(self.atmosphere.density_kg_m3 >= 0.0 && self.atmosphere.density_kg_m3.is_finite())
+        {
+            return Err(bad("atmosphere.density_kg_m3 must be ≥ 0".into()));
+        }
+        if self.drag.enabled {
+            if self.atmosphere.model == AtmosphereModelKind::None {
+                return Err(bad("drag is enabled but atmosphere.model is none".into()));
+            }
+            if !(self.drag.cd >= 0.0 && self.drag.area_m2 >= 0.0) {
+                return Err(bad("drag.cd and drag.area_m2 must be ≥ 0".into()));
+            }
+        }
+        for (k, l) in self.loads.iter().enumerate() {
+            finite(&format!("loads[{k}].value"), &l.value)?;
+            if !(l.start_s.is_finite() && l.end_s.is_finite() && l.end_s >= l.start_s) {
+                return Err(bad(format!("loads[{k}]: need finite start_s ≤ end_s")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Euler sequence of the Euler-angle outputs.
+    pub fn output_sequence(&self) -> EulerSequence {
+        self.output.euler_sequence.unwrap_or(self.attitude.sequence)
+    }
+}
+
+/// The embedded case library: (id, TOML text).
+pub const CASES: &[(&str, &str)] = &[
+    ("1", include_str!("../cases/1.toml")),
+    ("2", include_str!("../cases/2.toml")),
+    ("3A", include_str!("../cases/3A.toml")),
+    ("3B", include_str!("../cases/3B.toml")),
+    ("4", include_str!("../cases/4.toml")),
+    ("5A", include_str!("../cases/5A.toml")),
+    ("5B", include_str!("../cases/5B.toml")),
+    ("5C", include_str!("../cases/5C.toml")),
+    ("6A", include_str!("../cases/6A.toml")),
+    ("6B", include_str!("../cases/6B.toml")),
+    ("6C", include_str!("../cases/6C.toml")),
+    ("6D", include_str!("../cases/6D.toml")),
+    ("7A", include_str!("../cases/7A.toml")),
+    ("7B", include_str!("../cases/7B.toml")),
+    ("7C", include_str!("../cases/7C.toml")),
+    ("7D", include_str!("../cases/7D.toml")),
+    ("8A", include_str!("../cases/8A.toml")),
+    ("8B", include_str!("../cases/8B.toml")),
+    ("8A-station", include_str!("../cases/8A-station.toml")),
+    ("8B-station", include_str!("../cases/8B-station.toml")),
+    ("9A", include_str!("../cases/9A.toml")),
+    ("9B", include_str!("../cases/9B.toml")),
+    ("9C", include_str!("../cases/9C.toml")),
+    ("9D", include_str!("../cases/9D.toml")),
+    ("10A", include_str!("../cases/10A.toml")),
+    ("10B", include_str!("../cases/10B.toml")),
+    ("10C", include_str!("../cases/10C.toml")),
+    ("10D", include_str!("../cases/10D.toml")),
+    ("FULL", include_str!("../cases/FULL.toml")),
+];
+
+/// Look up an embedded case by id (case-insensitive).
+pub fn case(id: &str) -> Result<Scenario, ScenarioError> {
+    let (name, text) = CASES
+        .iter()
+        .find(|(n, _)| n.eq_ignore_ascii_case(id))
+        .ok_or_else(|| ScenarioError::UnknownCase(id.to_string()))?;
+    Scenario::from_toml(text, &format!("cases/{name}.toml"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_case_parses_and_is_named_by_its_file() {
+        for (id, _) in CASES {
+            let sc = case(id).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(sc.name, *id);
+        }
+        assert_eq!(CASES.len(), 29); // 26 NESC cases + FULL is one of them; 8A/8B-station extra
+    }
+
+    #[test]
+    fn unknown_case_is_named() {
+        assert_eq!(
+            case("99Z").unwrap_err(),
+            ScenarioError::UnknownCase("99Z".into())
+        );
+    }
+
+    #[test]
+    fn parse_error_has_line_and_column() {
+        let err = Scenario::from_toml("name = \"x\"\n[gravity]\nmodel = \"bogus\"\n", "t.toml")
+            .unwrap_err();
+        let s = err.to_string();
+        assert!(s.starts_with("t.toml: line 3, column"), "{s}");
+        let err = Scenario::from_toml(
+            "name = \"x\"\n[gravity]\nmodle = \"point-mass\"\n",
+            "t.toml",
+        )
+        .unwrap_err();
+        assert!(err.to_string().contains("modle"), "{err}");
+    }
+
+    #[test]
+    fn invalid_values_are_rejected_with_the_field() {
+        let mut sc = case("2").unwrap();
+        sc.integrator.step_s = 0.07;
+        assert!(sc
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("does not divide"));
+        let mut sc = case("2").unwrap();
+        sc.orbit.position_j2000_m[1] = f64::NAN;
+        assert!(sc
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("orbit.position_j2000_m"));
+        let mut sc = case("2").unwrap();
+        sc.vehicle.inertia_kg_m2[0][1] = 1.0;
+        assert!(sc.validate().unwrap_err().to_string().contains("symmetric"));
+    }
+
+    #[test]
+    fn round_trip_toml() {
+        let sc = case("9D").unwrap();
+        let back = Scenario::from_toml(&sc.to_toml(), "rt").unwrap();
+        assert_eq!(sc, back);
+    }
+}
