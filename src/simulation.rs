@@ -9,7 +9,7 @@
 use crate::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
 use crate::dynamics::{
     inertia_matrix, point_mass_gravity, semi_major_axis, state_derivative, BodyState, Loads,
-    MassProperties, StateVec,
+    MassProperties, StateVec, STATE_LEN,
 };
 use crate::integrator::{rk4_step, BulirschStoer};
 use crate::math::{Quat, Vec3};
@@ -76,6 +76,16 @@ pub struct StepContext {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Evaluation {
     pub loads: Loads,
+}
+
+/// Serializable mutable state of a [`Simulation`].
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Snapshot {
+    pub state: Vec<f64>,
+    pub t: f64,
+    pub step_index: u64,
+    pub h_next: Option<f64>,
+    pub inputs: Vec<f64>,
 }
 
 #[derive(Debug, Clone)]
@@ -344,6 +354,45 @@ impl Simulation {
                 self.step_once(target)?;
             }
         }
+        Ok(())
+    }
+
+    /// The mutable part of the simulation: enough, with the scenario, to continue a run bit for
+    /// bit (FMU state get/set/serialize).
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            state: self.state.to_vec().iter().copied().collect(),
+            t: self.t,
+            step_index: self.step_index,
+            h_next: self.adaptive.as_ref().map(|a| a.1),
+            inputs: [self.inputs.force_body_n, self.inputs.torque_body_nm, self.inputs.force_j2000_n]
+                .iter()
+                .flat_map(|v| v.iter().copied())
+                .collect(),
+        }
+    }
+
+    /// Restores a [`Snapshot`] taken from a simulation of the same scenario.
+    pub fn restore(&mut self, snap: &Snapshot) -> Result<(), SimError> {
+        let bad = |m: &str| SimError::Data { scenario: self.scenario.name.clone(), message: m.to_string() };
+        if snap.state.len() != STATE_LEN || snap.inputs.len() != 9 {
+            return Err(bad("snapshot has the wrong number of state or input values"));
+        }
+        if snap.h_next.is_some() != self.adaptive.is_some() {
+            return Err(bad("snapshot was taken with a different integrator"));
+        }
+        self.state = BodyState::from_vec(&StateVec::from_column_slice(&snap.state));
+        self.t = snap.t;
+        self.step_index = snap.step_index;
+        if let (Some(a), Some(h)) = (self.adaptive.as_mut(), snap.h_next) {
+            a.1 = h;
+        }
+        let i = &snap.inputs;
+        self.inputs = ExternalInputs {
+            force_body_n: Vec3::new(i[0], i[1], i[2]),
+            torque_body_nm: Vec3::new(i[3], i[4], i[5]),
+            force_j2000_n: Vec3::new(i[6], i[7], i[8]),
+        };
         Ok(())
     }
 
