@@ -1,1 +1,189 @@
-//! WGS-84 geodetic conversions. Work in progress.
+//! Geodetic coordinates on a reference ellipsoid (WGS-84 by default): Earth-fixed Cartesian
+//! position ↔ (geodetic latitude, longitude, height above the ellipsoid).
+//!
+//! Fixed → geodetic uses Bowring's parametric-latitude iteration, run to convergence (two or
+//! three passes for any Earth-orbit altitude), and the height formula
+//! `h = p cos φ + z sin φ − a √(1 − e² sin² φ)`, which divides by neither cos φ nor sin φ and is
+//! therefore exact at the poles and the equator. Valid from well below the surface (−1 km tested)
+//! to beyond geostationary altitude (40 000 km tested); not intended within ~50 km of the Earth's
+//! centre, where the geodetic latitude stops being unique.
+
+use crate::math::Vec3;
+
+/// A biaxial reference ellipsoid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ellipsoid {
+    /// Equatorial radius (m).
+    pub a_m: f64,
+    /// Flattening (a − b)/a.
+    pub f: f64,
+}
+
+/// WGS-84: a = 6 378 137 m, 1/f = 298.257223563.
+pub const WGS84: Ellipsoid = Ellipsoid {
+    a_m: 6_378_137.0,
+    f: 1.0 / 298.257_223_563,
+};
+
+/// Geodetic coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Geodetic {
+    /// Geodetic latitude (rad, [−π/2, π/2]).
+    pub lat_rad: f64,
+    /// East longitude (rad, (−π, π]); 0 on the polar axis.
+    pub lon_rad: f64,
+    /// Height above the ellipsoid along its normal (m).
+    pub alt_m: f64,
+}
+
+impl Ellipsoid {
+    /// Polar radius b = a (1 − f) (m).
+    pub fn b_m(&self) -> f64 {
+        self.a_m * (1.0 - self.f)
+    }
+    /// First eccentricity squared e² = f (2 − f).
+    pub fn e2(&self) -> f64 {
+        self.f * (2.0 - self.f)
+    }
+
+    /// Earth-fixed position (m) of geodetic coordinates.
+    pub fn to_fixed(&self, g: &Geodetic) -> Vec3 {
+        let e2 = self.e2();
+        let (s_lat, c_lat) = g.lat_rad.sin_cos();
+        let (s_lon, c_lon) = g.lon_rad.sin_cos();
+        let n = self.a_m / (1.0 - e2 * s_lat * s_lat).sqrt(); // prime-vertical radius
+        let r_xy = (n + g.alt_m) * c_lat;
+        Vec3::new(
+            r_xy * c_lon,
+            r_xy * s_lon,
+            (n * (1.0 - e2) + g.alt_m) * s_lat,
+        )
+    }
+
+    /// Geodetic coordinates of an Earth-fixed position (m).
+    pub fn from_fixed(&self, r: &Vec3) -> Geodetic {
+        let (a, b, e2) = (self.a_m, self.b_m(), self.e2());
+        let ep2 = e2 / (1.0 - e2); // second eccentricity squared
+        let p = r.x.hypot(r.y);
+        let z = r.z;
+        // Parametric (reduced) latitude β of the foot point; start from the point's own.
+        let mut beta = (a * z).atan2(b * p);
+        let mut lat = 0.0;
+        for _ in 0..16 {
+            let (sb, cb) = beta.sin_cos();
+            lat = (z + ep2 * b * sb * sb * sb).atan2(p - e2 * a * cb * cb * cb);
+            let (sl, cl) = lat.sin_cos();
+            let beta_next = ((1.0 - self.f) * sl).atan2(cl);
+            let done = (beta_next - beta).abs() <= 1e-15;
+            beta = beta_next;
+            if done {
+                break;
+            }
+        }
+        let (sl, cl) = lat.sin_cos();
+        let alt = p * cl + z * sl - a * (1.0 - e2 * sl * sl).sqrt();
+        Geodetic {
+            lat_rad: lat,
+            lon_rad: r.y.atan2(r.x),
+            alt_m: alt,
+        }
+    }
+}
+
+/// WGS-84 geodetic coordinates of an Earth-fixed position (m).
+pub fn fixed_to_geodetic(r_fixed: &Vec3) -> Geodetic {
+    WGS84.from_fixed(r_fixed)
+}
+
+/// Earth-fixed position (m) of WGS-84 geodetic coordinates.
+pub fn geodetic_to_fixed(g: &Geodetic) -> Vec3 {
+    WGS84.to_fixed(g)
+}
+
+/// Height above the WGS-84 ellipsoid (m) of an Earth-fixed position.
+pub fn altitude_m(r_fixed: &Vec3) -> f64 {
+    WGS84.from_fixed(r_fixed).alt_m
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::FRAC_PI_2;
+
+    #[test]
+    fn known_points() {
+        // Equator, prime meridian, on the surface; poles at the polar radius.
+        let g = fixed_to_geodetic(&Vec3::new(6_378_137.0, 0.0, 0.0));
+        assert_eq!((g.lat_rad, g.lon_rad), (0.0, 0.0));
+        assert!(g.alt_m.abs() < 1e-9);
+        let b = WGS84.b_m();
+        assert!((b - 6_356_752.314_245_179).abs() < 1e-6);
+        for s in [1.0, -1.0] {
+            let g = fixed_to_geodetic(&Vec3::new(0.0, 0.0, s * (b + 1000.0)));
+            assert_eq!(g.lat_rad, s * FRAC_PI_2);
+            assert!((g.alt_m - 1000.0).abs() < 1e-9, "{}", g.alt_m);
+        }
+        // 90° E on the equator at 400 km.
+        let g = fixed_to_geodetic(&Vec3::new(0.0, 6_778_137.0, 0.0));
+        assert!((g.lon_rad - FRAC_PI_2).abs() < 1e-16 && g.lat_rad == 0.0);
+        assert!((g.alt_m - 400_000.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn round_trip_all_latitudes_and_altitudes() {
+        let alts = [
+            -1_000.0, 0.0, 1.0, 200e3, 400e3, 1_000e3, 5_000e3, 20_200e3, 35_786e3, 40_000e3,
+        ];
+        let mut worst_pos: f64 = 0.0;
+        let mut worst_geo: f64 = 0.0;
+        let n_lat = 721; // every 0.25°, including both poles exactly
+        for i in 0..n_lat {
+            let lat = if i == 0 {
+                -FRAC_PI_2
+            } else if i == n_lat - 1 {
+                FRAC_PI_2
+            } else {
+                -FRAC_PI_2 + i as f64 * (std::f64::consts::PI / (n_lat - 1) as f64)
+            };
+            // Also probe a hair away from the poles and the equator.
+            for lat in [lat, lat - 1e-9 * lat.signum(), lat * 1e-12] {
+                for (k, &alt) in alts.iter().enumerate() {
+                    let lon = -3.0 + 0.61 * k as f64;
+                    let g = Geodetic {
+                        lat_rad: lat,
+                        lon_rad: lon,
+                        alt_m: alt,
+                    };
+                    let r = geodetic_to_fixed(&g);
+                    let back = fixed_to_geodetic(&r);
+                    let r2 = geodetic_to_fixed(&back);
+                    worst_pos = worst_pos.max((r2 - r).norm());
+                    // Geodetic differences expressed in metres.
+                    let rn = r.norm();
+                    let dlat = (back.lat_rad - lat).abs() * rn;
+                    let dalt = (back.alt_m - alt).abs();
+                    let dlon = if lat.abs() < FRAC_PI_2 {
+                        let d = (back.lon_rad - lon).rem_euclid(std::f64::consts::TAU);
+                        d.min(std::f64::consts::TAU - d) * rn * lat.cos()
+                    } else {
+                        0.0
+                    };
+                    worst_geo = worst_geo.max(dlat).max(dalt).max(dlon);
+                }
+            }
+        }
+        eprintln!("geodetic round trip: max position {worst_pos:.3e} m, max lat/lon/alt {worst_geo:.3e} m");
+        assert!(worst_pos < 1e-6, "{worst_pos:e}");
+        assert!(worst_geo < 1e-6, "{worst_geo:e}");
+    }
+
+    #[test]
+    fn altitude_helper() {
+        let r = geodetic_to_fixed(&Geodetic {
+            lat_rad: 0.7,
+            lon_rad: 2.0,
+            alt_m: 350e3,
+        });
+        assert!((altitude_m(&r) - 350e3).abs() < 1e-7);
+    }
+}
