@@ -1,1 +1,857 @@
-//! JPL DE405/DE421 ephemeris reader. Work in progress.
+//! JPL DE405/DE421 Sun and Moon ephemeris: reader of the project's compact Chebyshev file and
+//! allocation-free evaluation of geocentric positions and velocities.
+//!
+//! # Data file
+//!
+//! `data/de405_1990_2060.bin` (2.9 MB, JPL DE405, JD 2447888.5–2473488.5 TDB, i.e.
+//! 1989-12-28 to 2060-01-29) and `data/de421_1990_2050.bin` (2.5 MB, DE421 1990–2050, for comparison) are
+//! written by `scripts/extract_ephemeris.py` from the `de405`/`de421` PyPI packages (JPL's
+//! coefficients, unchanged). The library reads them at run time from a path: the CLI passes
+//! `data/…`, the FMU its resources directory.
+//!
+//! Format, version 1 (integers u32, reals f64, all little-endian). Header of 512 bytes:
+//!
+//! | offset | size | field |
+//! |---:|---:|---|
+//! | 0 | 8 | magic `b"SXDEPH\0\x01"` |
+//! | 8 | 4 | format version (1) |
+//! | 12 | 4 | header length in bytes (512): records start here |
+//! | 16 | 16 | source name, ASCII, NUL-padded (`DE405`) |
+//! | 32 | 160 | provenance, ASCII, NUL-padded (JPL reference, PyPI package and version) |
+//! | 192 | 8 | window start, TDB Julian date (start of the first record) |
+//! | 200 | 8 | window end, TDB Julian date (end of the last record) |
+//! | 208 | 8 | record length, days (32) |
+//! | 216 | 4 | number of records N |
+//! | 220 | 4 | f64 values per record L |
+//! | 224 | 36 | Sun, EMB, Moon descriptors: (n_coef, n_sub, offset in the record in f64) each |
+//! | 264 | 48 | AU (km), EMRAT, GMS and GMB (au³/day²), CLIGHT (km/s), DENUM |
+//! | 312 | 8 | u64 FNV-1a hash of the record bytes |
+//!
+//! followed by N records of L f64: `[jd_start, jd_end, Sun, EMB, Moon]`, each body block being
+//! n_sub equal subintervals × 3 axes × n_coef Chebyshev coefficients (km, degree 0 first). Sun
+//! and EMB are barycentric, the Moon geocentric, all in ICRF axes (the DE405 frame; JEOD and the
+//! NESC cases take it as J2000 — the two differ by tens of milliarcseconds, which a
+//! third-body acceleration does not resolve).
+//!
+//! # Time argument: TT passed as TDB
+//!
+//! The ephemeris argument is TDB; the simulation passes TT ([`crate::time::TimeModel::tdb_j2000_s`]).
+//! TDB − TT ≈ 1.657 ms·sin g + 0.014 ms·sin 2g (g the Earth's mean anomaly). Evaluating at TT
+//! instead of TDB shifts the returned positions by the body's geocentric velocity times that
+//! offset. Measured with this reader (test `tt_as_tdb_effect`, 2 000 epochs 1990–2060): at
+//! most 49.4 m for the Sun (3e-10 of its distance) and 1.82 m for the Moon (5e-9); 35.4 m and
+//! 1.24 m at the NESC epoch (2007-11-20). The resulting change of the third-body acceleration
+//! on the NESC circular orbit is at most 2.1e-16 m/s² (Sun) and 9.2e-15 m/s² (Moon), i.e.
+//! ½·a·t² < 4e-6 m of position over the 8-hour cases — far below every success criterion.
+//!
+//! # Precision and speed
+//!
+//! Times are seconds since J2000 in f64; the offset into a record is formed by exact
+//! subtraction of record boundaries (multiples of 43 200 s), so the Chebyshev argument keeps
+//! full precision. Against jplephem the reader agrees to 6e-5 m (Sun, two ulp of its
+//! 1.5e11 m coordinates) and 2e-7 m (Moon), velocities to 1e-11 m/s (see
+//! `tests/data/ephemeris_jplephem_de405.csv`, `scripts/check_ephemeris_jplephem.py`).
+//! [`Ephemeris::geocentric_sun_moon_j2000`] takes ≈ 0.3 µs and does not allocate.
+
+use crate::math::Vec3;
+use crate::time::{JD_J2000, SECONDS_PER_DAY};
+use std::path::Path;
+
+const MAGIC: [u8; 8] = *b"SXDEPH\x00\x01";
+const FORMAT_VERSION: u32 = 1;
+const HEADER_LEN: usize = 512;
+/// Largest number of Chebyshev coefficients per component the evaluator handles.
+pub const MAX_COEFFICIENTS: usize = 32;
+const KM_TO_M: f64 = 1000.0;
+
+/// Errors of loading or evaluating the ephemeris. Every variant names the file.
+#[derive(Debug, thiserror::Error)]
+pub enum EphemerisError {
+    #[error("ephemeris file {path}: cannot read: {source}")]
+    Io {
+        path: String,
+        #[source]
+        source: std::io::Error,
+    },
+    #[error("ephemeris file {path}: bad magic {found:02x?} (expected {MAGIC:02x?}): not a sixdof ephemeris file")]
+    BadMagic { path: String, found: Vec<u8> },
+    #[error("ephemeris file {path}: format version {found} not supported (this reader reads version {FORMAT_VERSION})")]
+    UnsupportedVersion { path: String, found: u32 },
+    #[error("ephemeris file {path}: truncated: {what}: need {expected} bytes, file has {found}")]
+    Truncated {
+        path: String,
+        what: &'static str,
+        expected: usize,
+        found: usize,
+    },
+    #[error("ephemeris file {path}: invalid header: {what}")]
+    BadHeader { path: String, what: String },
+    #[error("ephemeris file {path}: record {index} is corrupt: {what}")]
+    BadRecord {
+        path: String,
+        index: usize,
+        what: String,
+    },
+    #[error("ephemeris file {path}: checksum mismatch (header {expected:#018x}, records {found:#018x}): file is corrupt")]
+    Checksum {
+        path: String,
+        expected: u64,
+        found: u64,
+    },
+    #[error("ephemeris file {path}: epoch TDB {tdb_j2000_s} s since J2000 (JD {jd:.6}) is outside the window JD {start_jd} .. {end_jd}")]
+    OutsideWindow {
+        path: String,
+        tdb_j2000_s: f64,
+        jd: f64,
+        start_jd: f64,
+        end_jd: f64,
+    },
+}
+
+/// Bodies carried by the file. Sun and EMB are relative to the solar-system barycentre, the
+/// Moon to the Earth.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Body {
+    Sun = 0,
+    EarthMoonBarycenter = 1,
+    Moon = 2,
+}
+
+/// Layout of one body's coefficients within a record.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BodyLayout {
+    /// Chebyshev coefficients per component per subinterval.
+    pub n_coef: usize,
+    /// Subintervals per record.
+    pub n_sub: usize,
+    /// Index of the first coefficient within a record (f64 units).
+    pub offset: usize,
+}
+
+/// Geocentric Sun and Moon, ICRF/J2000 axes, SI units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SunMoon {
+    pub sun_pos_m: Vec3,
+    pub sun_vel_m_s: Vec3,
+    pub moon_pos_m: Vec3,
+    pub moon_vel_m_s: Vec3,
+}
+
+/// A loaded ephemeris (immutable; share it by reference between threads).
+#[derive(Debug, Clone)]
+pub struct Ephemeris {
+    path: String,
+    source: String,
+    provenance: String,
+    start_jd: f64,
+    end_jd: f64,
+    /// Window start, TDB seconds since J2000 (an exact multiple of 43 200 s).
+    start_s: f64,
+    end_s: f64,
+    record_s: f64,
+    n_records: usize,
+    record_len: usize,
+    bodies: [BodyLayout; 3],
+    au_km: f64,
+    emrat: f64,
+    gms_au3_day2: f64,
+    gmb_au3_day2: f64,
+    clight_km_s: f64,
+    denum: f64,
+    coeffs: Vec<f64>,
+}
+
+fn fnv1a64(data: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in data {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+fn rd_u32(b: &[u8], off: usize) -> u32 {
+    u32::from_le_bytes(b[off..off + 4].try_into().expect("4 bytes"))
+}
+fn rd_u64(b: &[u8], off: usize) -> u64 {
+    u64::from_le_bytes(b[off..off + 8].try_into().expect("8 bytes"))
+}
+fn rd_f64(b: &[u8], off: usize) -> f64 {
+    f64::from_le_bytes(b[off..off + 8].try_into().expect("8 bytes"))
+}
+fn rd_str(b: &[u8]) -> String {
+    let end = b.iter().position(|&c| c == 0).unwrap_or(b.len());
+    String::from_utf8_lossy(&b[..end]).into_owned()
+}
+
+impl Ephemeris {
+    /// Read and validate an ephemeris file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Ephemeris, EphemerisError> {
+        let p = path.as_ref();
+        let name = p.display().to_string();
+        let bytes = std::fs::read(p).map_err(|source| EphemerisError::Io {
+            path: name.clone(),
+            source,
+        })?;
+        Self::from_bytes(&bytes, &name)
+    }
+
+    /// Parse and validate the bytes of an ephemeris file; `name` is used in error messages.
+    pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Ephemeris, EphemerisError> {
+        let path = name.to_string();
+        let bad = |what: String| EphemerisError::BadHeader {
+            path: path.clone(),
+            what,
+        };
+        if bytes.len() < 8 || bytes[..8] != MAGIC {
+            return Err(EphemerisError::BadMagic {
+                path: path.clone(),
+                found: bytes[..bytes.len().min(8)].to_vec(),
+            });
+        }
+        if bytes.len() < HEADER_LEN {
+            return Err(EphemerisError::Truncated {
+                path: path.clone(),
+                what: "header",
+                expected: HEADER_LEN,
+                found: bytes.len(),
+            });
+        }
+        let version = rd_u32(bytes, 8);
+        if version != FORMAT_VERSION {
+            return Err(EphemerisError::UnsupportedVersion {
+                path: path.clone(),
+                found: version,
+            });
+        }
+        let header_len = rd_u32(bytes, 12) as usize;
+        if header_len != HEADER_LEN {
+            return Err(bad(format!(
+                "header length {header_len}, expected {HEADER_LEN}"
+            )));
+        }
+        let source = rd_str(&bytes[16..32]);
+        let provenance = rd_str(&bytes[32..192]);
+        let start_jd = rd_f64(bytes, 192);
+        let end_jd = rd_f64(bytes, 200);
+        let record_days = rd_f64(bytes, 208);
+        let n_records = rd_u32(bytes, 216) as usize;
+        let record_len = rd_u32(bytes, 220) as usize;
+        let mut bodies = [BodyLayout {
+            n_coef: 0,
+            n_sub: 0,
+            offset: 0,
+        }; 3];
+        for (i, b) in bodies.iter_mut().enumerate() {
+            let o = 224 + 12 * i;
+            *b = BodyLayout {
+                n_coef: rd_u32(bytes, o) as usize,
+                n_sub: rd_u32(bytes, o + 4) as usize,
+                offset: rd_u32(bytes, o + 8) as usize,
+            };
+        }
+        let au_km = rd_f64(bytes, 264);
+        let emrat = rd_f64(bytes, 272);
+        let gms_au3_day2 = rd_f64(bytes, 280);
+        let gmb_au3_day2 = rd_f64(bytes, 288);
+        let clight_km_s = rd_f64(bytes, 296);
+        let denum = rd_f64(bytes, 304);
+        let checksum = rd_u64(bytes, 312);
+
+        // Header consistency.
+        if !(record_days > 0.0 && record_days.is_finite()) {
+            return Err(bad(format!("record length {record_days} days")));
+        }
+        if n_records == 0 {
+            return Err(bad("no records".into()));
+        }
+        if !(start_jd.is_finite()
+            && (end_jd - start_jd - n_records as f64 * record_days).abs() < 1e-9)
+        {
+            return Err(bad(format!(
+                "window JD {start_jd} .. {end_jd} does not hold {n_records} records of {record_days} days"
+            )));
+        }
+        // Record boundaries must fall on half days so that offsets in seconds are exact.
+        let start_s = (start_jd - JD_J2000) * SECONDS_PER_DAY;
+        let record_s = record_days * SECONDS_PER_DAY;
+        if (start_s / 43_200.0).fract() != 0.0 || (record_s / 43_200.0).fract() != 0.0 {
+            return Err(bad(format!(
+                "window start JD {start_jd} or record length {record_days} d not on a half day"
+            )));
+        }
+        let mut expected_off = 2;
+        for (i, b) in bodies.iter().enumerate() {
+            let label = ["Sun", "EMB", "Moon"][i];
+            if b.n_coef < 2
+                || b.n_coef > MAX_COEFFICIENTS
+                || b.n_sub == 0
+                || b.offset != expected_off
+            {
+                return Err(bad(format!(
+                    "{label} descriptor (n_coef {}, n_sub {}, offset {}) invalid (need 2 ≤ n_coef ≤ {MAX_COEFFICIENTS}, n_sub ≥ 1, offset {expected_off})",
+                    b.n_coef, b.n_sub, b.offset
+                )));
+            }
+            if (record_s / b.n_sub as f64 / 43_200.0).fract() != 0.0 {
+                return Err(bad(format!(
+                    "{label} subinterval of {record_days}/{} days not on a half day",
+                    b.n_sub
+                )));
+            }
+            expected_off += 3 * b.n_coef * b.n_sub;
+        }
+        if record_len != expected_off {
+            return Err(bad(format!(
+                "record length {record_len} f64, descriptors imply {expected_off}"
+            )));
+        }
+        for (what, v) in [
+            ("AU", au_km),
+            ("EMRAT", emrat),
+            ("GMS", gms_au3_day2),
+            ("GMB", gmb_au3_day2),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(format!("constant {what} = {v}")));
+            }
+        }
+
+        let expected_len = HEADER_LEN + n_records * record_len * 8;
+        if bytes.len() < expected_len {
+            return Err(EphemerisError::Truncated {
+                path: path.clone(),
+                what: "records",
+                expected: expected_len,
+                found: bytes.len(),
+            });
+        }
+        if bytes.len() > expected_len {
+            return Err(bad(format!(
+                "{} trailing bytes after the last record",
+                bytes.len() - expected_len
+            )));
+        }
+        let body_bytes = &bytes[HEADER_LEN..];
+        let found = fnv1a64(body_bytes);
+        if found != checksum {
+            return Err(EphemerisError::Checksum {
+                path: path.clone(),
+                expected: checksum,
+                found,
+            });
+        }
+        let coeffs: Vec<f64> = body_bytes
+            .chunks_exact(8)
+            .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
+            .collect();
+        for i in 0..n_records {
+            let r = &coeffs[i * record_len..(i + 1) * record_len];
+            let s = start_jd + i as f64 * record_days;
+            if r[0] != s || r[1] != s + record_days {
+                return Err(EphemerisError::BadRecord {
+                    path: path.clone(),
+                    index: i,
+                    what: format!(
+                        "spans JD {} .. {}, expected {} .. {}",
+                        r[0],
+                        r[1],
+                        s,
+                        s + record_days
+                    ),
+                });
+            }
+            if let Some(k) = r.iter().position(|v| !v.is_finite()) {
+                return Err(EphemerisError::BadRecord {
+                    path: path.clone(),
+                    index: i,
+                    what: format!("non-finite value at position {k}"),
+                });
+            }
+        }
+        Ok(Ephemeris {
+            end_s: start_s + n_records as f64 * record_s,
+            path,
+            source,
+            provenance,
+            start_jd,
+            end_jd,
+            start_s,
+            record_s,
+            n_records,
+            record_len,
+            bodies,
+            au_km,
+            emrat,
+            gms_au3_day2,
+            gmb_au3_day2,
+            clight_km_s,
+            denum,
+            coeffs,
+        })
+    }
+
+    /// Name of the source ephemeris (`"DE405"`).
+    pub fn source(&self) -> &str {
+        &self.source
+    }
+    /// Provenance string from the file header.
+    pub fn provenance(&self) -> &str {
+        &self.provenance
+    }
+    /// Path (or name) the ephemeris was loaded from.
+    pub fn path(&self) -> &str {
+        &self.path
+    }
+    /// Ephemeris number (405, 421).
+    pub fn denum(&self) -> f64 {
+        self.denum
+    }
+    /// Window covered, TDB seconds since J2000 (start inclusive, end inclusive).
+    pub fn window_tdb_j2000_s(&self) -> (f64, f64) {
+        (self.start_s, self.end_s)
+    }
+    /// Window covered, TDB Julian dates.
+    pub fn window_jd(&self) -> (f64, f64) {
+        (self.start_jd, self.end_jd)
+    }
+    /// Layout of a body's coefficients.
+    pub fn layout(&self, body: Body) -> BodyLayout {
+        self.bodies[body as usize]
+    }
+    /// Astronomical unit of the ephemeris, km.
+    pub fn au_km(&self) -> f64 {
+        self.au_km
+    }
+    /// Earth/Moon mass ratio of the ephemeris.
+    pub fn emrat(&self) -> f64 {
+        self.emrat
+    }
+    /// Speed of light of the ephemeris, km/s.
+    pub fn clight_km_s(&self) -> f64 {
+        self.clight_km_s
+    }
+    fn au3_day2_to_m3_s2(&self) -> f64 {
+        let au_m = self.au_km * KM_TO_M;
+        au_m * au_m * au_m / (SECONDS_PER_DAY * SECONDS_PER_DAY)
+    }
+    /// GM of the Sun consistent with the ephemeris (its GMS), m³/s².
+    /// DE405: 1.32712440017987e20; DE421: 1.32712440040945e20.
+    pub fn gm_sun_m3_s2(&self) -> f64 {
+        self.gms_au3_day2 * self.au3_day2_to_m3_s2()
+    }
+    /// GM of the Moon consistent with the ephemeris, GMB/(1+EMRAT), m³/s².
+    /// DE405: 4.90280058215e12; DE421: 4.90280007623e12.
+    pub fn gm_moon_m3_s2(&self) -> f64 {
+        self.gmb_au3_day2 / (1.0 + self.emrat) * self.au3_day2_to_m3_s2()
+    }
+    /// GM of the Earth consistent with the ephemeris, GMB·EMRAT/(1+EMRAT), m³/s².
+    /// DE405: 3.98600432897e14 (the NESC cases use their own μ for the Earth field).
+    pub fn gm_earth_m3_s2(&self) -> f64 {
+        self.gmb_au3_day2 * self.emrat / (1.0 + self.emrat) * self.au3_day2_to_m3_s2()
+    }
+
+    /// Checks that the whole interval `[t0, t1]` (TDB s since J2000) is inside the window:
+    /// call once at scenario start-up.
+    pub fn check_covers(
+        &self,
+        t0_tdb_j2000_s: f64,
+        t1_tdb_j2000_s: f64,
+    ) -> Result<(), EphemerisError> {
+        for t in [t0_tdb_j2000_s, t1_tdb_j2000_s] {
+            self.record_index(t)?;
+        }
+        Ok(())
+    }
+
+    fn outside(&self, t: f64) -> EphemerisError {
+        EphemerisError::OutsideWindow {
+            path: self.path.clone(),
+            tdb_j2000_s: t,
+            jd: JD_J2000 + t / SECONDS_PER_DAY,
+            start_jd: self.start_jd,
+            end_jd: self.end_jd,
+        }
+    }
+
+    #[inline]
+    fn record_index(&self, t: f64) -> Result<usize, EphemerisError> {
+        // NaN fails both comparisons.
+        if !(t >= self.start_s && t <= self.end_s) {
+            return Err(self.outside(t));
+        }
+        let i = ((t - self.start_s) / self.record_s).floor() as usize;
+        Ok(i.min(self.n_records - 1))
+    }
+
+    /// Raw Chebyshev state of `body` at `t` (TDB s since J2000): position in km and velocity in
+    /// km/day, in the ephemeris' native centre (Sun, EMB: barycentre; Moon: Earth).
+    #[inline]
+    pub fn state_km(&self, body: Body, tdb_j2000_s: f64) -> Result<(Vec3, Vec3), EphemerisError> {
+        let i = self.record_index(tdb_j2000_s)?;
+        Ok(self.eval_in_record(i, body, tdb_j2000_s))
+    }
+
+    #[inline]
+    fn eval_in_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
+        let lay = self.bodies[body as usize];
+        let rec_start = self.start_s + i as f64 * self.record_s; // exact
+        let sub_s = self.record_s / lay.n_sub as f64; // exact (a multiple of 43 200 s)
+        let tau = t - rec_start; // exact: both on the same binade grid, |tau| < 2^22 s
+        let k = ((tau / sub_s).floor() as usize).min(lay.n_sub - 1);
+        let x = 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0;
+        let n = lay.n_coef;
+        let base = i * self.record_len + lay.offset + k * 3 * n;
+        let c = &self.coeffs[base..base + 3 * n];
+
+        // One pass over the degrees: T_j(x) and T_j'(x) by their recurrences, accumulated for
+        // the three axes at once (no arrays, no allocation).
+        let (cx, rest) = c.split_at(n);
+        let (cy, cz) = rest.split_at(n);
+        let mut pos = [cx[0] + cx[1] * x, cy[0] + cy[1] * x, cz[0] + cz[1] * x];
+        let mut vel = [cx[1], cy[1], cz[1]];
+        let (mut t_prev, mut t_cur) = (1.0, x);
+        let (mut d_prev, mut d_cur) = (0.0, 1.0);
+        let two_x = 2.0 * x;
+        for j in 2..n {
+            let t_next = two_x * t_cur - t_prev;
+            let d_next = two_x * d_cur + 2.0 * t_cur - d_prev;
+            pos[0] += cx[j] * t_next;
+            pos[1] += cy[j] * t_next;
+            pos[2] += cz[j] * t_next;
+            vel[0] += cx[j] * d_next;
+            vel[1] += cy[j] * d_next;
+            vel[2] += cz[j] * d_next;
+            (t_prev, t_cur) = (t_cur, t_next);
+            (d_prev, d_cur) = (d_cur, d_next);
+        }
+        let dxdt_per_day = 2.0 * SECONDS_PER_DAY / sub_s;
+        (Vec3::from(pos), Vec3::from(vel) * dxdt_per_day)
+    }
+
+    /// Geocentric Sun and Moon at `tdb_j2000_s` (TDB seconds since J2000), ICRF/J2000 axes,
+    /// metres and metres per second. Earth = EMB − Moon_geo/(1 + EMRAT); Sun_geo = Sun − Earth.
+    /// Allocation-free (except when building an error).
+    #[inline]
+    pub fn geocentric_sun_moon_j2000(&self, tdb_j2000_s: f64) -> Result<SunMoon, EphemerisError> {
+        let i = self.record_index(tdb_j2000_s)?;
+        let (sun_p, sun_v) = self.eval_in_record(i, Body::Sun, tdb_j2000_s);
+        let (emb_p, emb_v) = self.eval_in_record(i, Body::EarthMoonBarycenter, tdb_j2000_s);
+        let (moon_p, moon_v) = self.eval_in_record(i, Body::Moon, tdb_j2000_s);
+        let earth_share = 1.0 / (1.0 + self.emrat);
+        let earth_p = emb_p - moon_p * earth_share;
+        let earth_v = emb_v - moon_v * earth_share;
+        let v_scale = KM_TO_M / SECONDS_PER_DAY;
+        Ok(SunMoon {
+            sun_pos_m: (sun_p - earth_p) * KM_TO_M,
+            sun_vel_m_s: (sun_v - earth_v) * v_scale,
+            moon_pos_m: moon_p * KM_TO_M,
+            moon_vel_m_s: moon_v * v_scale,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::time::CalendarDate;
+
+    const DE405: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/de405_1990_2060.bin");
+    const DE421: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/de421_1990_2050.bin");
+
+    fn de405() -> Ephemeris {
+        Ephemeris::load(DE405).expect("load DE405")
+    }
+
+    /// TT of the NESC epoch, UTC 2007-11-20 00:00:00 with TAI − UTC = 32 s.
+    fn nesc_epoch_tt() -> f64 {
+        CalendarDate {
+            year: 2007,
+            month: 11,
+            day: 20,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        }
+        .seconds_since_j2000()
+            + 32.0
+            + 32.184
+    }
+
+    #[test]
+    fn header_and_constants() {
+        let e = de405();
+        assert_eq!(e.source(), "DE405");
+        assert_eq!(e.denum(), 405.0);
+        assert!(
+            e.provenance().contains("de405 1997.1"),
+            "{}",
+            e.provenance()
+        );
+        assert_eq!(e.window_jd(), (2447888.5, 2473488.5));
+        assert_eq!(
+            e.layout(Body::Sun),
+            BodyLayout {
+                n_coef: 11,
+                n_sub: 2,
+                offset: 2
+            }
+        );
+        assert_eq!(e.layout(Body::Moon).n_sub, 8);
+        assert_eq!(e.au_km(), 149_597_870.691);
+        assert_eq!(e.emrat(), 81.30056);
+        // GM values from the DE405 constants (GMS, GMB, EMRAT, AU).
+        assert!((e.gm_sun_m3_s2() / 1.327_124_400_179_87e20 - 1.0).abs() < 1e-14);
+        assert!((e.gm_moon_m3_s2() / 4.902_800_582_147_76e12 - 1.0).abs() < 1e-13);
+        assert!((e.gm_earth_m3_s2() / 3.986_004_328_969_39e14 - 1.0).abs() < 1e-13);
+        let e421 = Ephemeris::load(DE421).expect("load DE421");
+        assert_eq!(e421.source(), "DE421");
+        assert!((e421.gm_moon_m3_s2() / 4.902_800_076_227_7e12 - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn plausible_geometry_at_nesc_epoch() {
+        let e = de405();
+        let sm = e.geocentric_sun_moon_j2000(nesc_epoch_tt()).unwrap();
+        let au_m = e.au_km() * 1e3;
+        let rs = sm.sun_pos_m.norm() / au_m;
+        assert!(
+            (0.98..0.995).contains(&rs),
+            "Sun at {rs} au in late November"
+        );
+        let rm = sm.moon_pos_m.norm();
+        assert!((3.56e8..4.07e8).contains(&rm), "Moon at {rm} m");
+        // Sun's geocentric speed ≈ 30 km/s, Moon's ≈ 1 km/s.
+        assert!((2.9e4..3.1e4).contains(&sm.sun_vel_m_s.norm()));
+        assert!((0.9e3..1.1e3).contains(&sm.moon_vel_m_s.norm()));
+    }
+
+    #[test]
+    fn velocity_is_derivative_of_position_and_continuous_across_records() {
+        let e = de405();
+        let t0 = nesc_epoch_tt();
+        let h = 1.0;
+        for t in [t0, t0 + 28_800.0, 1.0e8, -3.0e8, 1.5e9] {
+            let a = e.geocentric_sun_moon_j2000(t - h).unwrap();
+            let b = e.geocentric_sun_moon_j2000(t + h).unwrap();
+            let c = e.geocentric_sun_moon_j2000(t).unwrap();
+            let fd_sun = (b.sun_pos_m - a.sun_pos_m) / (2.0 * h);
+            let fd_moon = (b.moon_pos_m - a.moon_pos_m) / (2.0 * h);
+            assert!(
+                (fd_sun - c.sun_vel_m_s).norm() < 1e-4,
+                "{}",
+                (fd_sun - c.sun_vel_m_s).norm()
+            );
+            assert!(
+                (fd_moon - c.moon_vel_m_s).norm() < 1e-5,
+                "{}",
+                (fd_moon - c.moon_vel_m_s).norm()
+            );
+        }
+        // At record and subinterval boundaries the two polynomials agree to JPL's fit level.
+        let (s, _) = e.window_tdb_j2000_s();
+        let mut worst = [0.0f64; 2];
+        for i in 1..e.n_records {
+            for k in 0..8 {
+                let tb = s + i as f64 * e.record_s + k as f64 * e.record_s / 8.0;
+                let left = e.eval_in_record(if k == 0 { i - 1 } else { i }, Body::Moon, tb);
+                let right = e.eval_in_record(i, Body::Moon, tb);
+                worst[0] = worst[0].max((left.0 - right.0).norm() * 1e3);
+                let ls = e.eval_in_record(if k == 0 { i - 1 } else { i }, Body::Sun, tb);
+                let rs = e.eval_in_record(i, Body::Sun, tb);
+                worst[1] = worst[1].max((ls.0 - rs.0).norm() * 1e3);
+            }
+        }
+        println!(
+            "boundary jumps: Moon {:.3e} m, Sun {:.3e} m",
+            worst[0], worst[1]
+        );
+        assert!(worst[0] < 1e-3 && worst[1] < 1e-3, "{worst:?}");
+    }
+
+    #[test]
+    fn errors_name_the_file_and_the_problem() {
+        let e = de405();
+        let (s, end) = e.window_tdb_j2000_s();
+        assert!(e.geocentric_sun_moon_j2000(s).is_ok());
+        assert!(e.geocentric_sun_moon_j2000(end).is_ok());
+        let err = e.geocentric_sun_moon_j2000(end + 1.0).unwrap_err();
+        let msg = err.to_string();
+        assert!(matches!(err, EphemerisError::OutsideWindow { .. }));
+        assert!(
+            msg.contains("de405_1990_2060.bin") && msg.contains("outside the window"),
+            "{msg}"
+        );
+        assert!(e.geocentric_sun_moon_j2000(f64::NAN).is_err());
+        assert!(e.check_covers(s - 1.0, s + 10.0).is_err());
+        assert!(e
+            .check_covers(nesc_epoch_tt(), nesc_epoch_tt() + 28_800.0)
+            .is_ok());
+
+        let bytes = std::fs::read(DE405).unwrap();
+        let m = Ephemeris::from_bytes(b"GARBAGE!and more", "x.bin").unwrap_err();
+        assert!(matches!(m, EphemerisError::BadMagic { .. }) && m.to_string().contains("x.bin"));
+        let t = Ephemeris::from_bytes(&bytes[..bytes.len() - 8], "cut.bin").unwrap_err();
+        assert!(matches!(t, EphemerisError::Truncated { .. }), "{t}");
+        assert!(t.to_string().contains("cut.bin") && t.to_string().contains("truncated"));
+        let t = Ephemeris::from_bytes(&bytes[..100], "short.bin").unwrap_err();
+        assert!(
+            matches!(t, EphemerisError::Truncated { what: "header", .. }),
+            "{t}"
+        );
+        let mut flipped = bytes.clone();
+        flipped[200_000] ^= 1;
+        let c = Ephemeris::from_bytes(&flipped, "flip.bin").unwrap_err();
+        assert!(matches!(c, EphemerisError::Checksum { .. }), "{c}");
+        let mut v2 = bytes.clone();
+        v2[8] = 2;
+        assert!(matches!(
+            Ephemeris::from_bytes(&v2, "v2.bin").unwrap_err(),
+            EphemerisError::UnsupportedVersion { found: 2, .. }
+        ));
+        let io = Ephemeris::load("/nonexistent/de405.bin").unwrap_err();
+        assert!(io.to_string().contains("/nonexistent/de405.bin"));
+    }
+
+    /// CSV rows: t_tdb_j2000_s, sun x y z (m), moon x y z (m), sun vx vy vz, moon vx vy vz (m/s).
+    fn compare_csv(
+        e: &Ephemeris,
+        csv_path: &str,
+        pos_tol_m: f64,
+        vel_tol_m_s: f64,
+    ) -> (f64, f64, f64, f64, usize) {
+        let mut rdr = csv::ReaderBuilder::new()
+            .comment(Some(b'#'))
+            .from_path(csv_path)
+            .expect("open csv");
+        let (mut ds, mut dm, mut dvs, mut dvm) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut n = 0;
+        for rec in rdr.records() {
+            let rec = rec.expect("csv row");
+            let v: Vec<f64> = rec
+                .iter()
+                .map(|s| s.trim().parse::<f64>().expect("number"))
+                .collect();
+            assert_eq!(v.len(), 13, "row {n} of {csv_path}");
+            let sm = e.geocentric_sun_moon_j2000(v[0]).unwrap();
+            ds = ds.max((sm.sun_pos_m - Vec3::new(v[1], v[2], v[3])).amax());
+            dm = dm.max((sm.moon_pos_m - Vec3::new(v[4], v[5], v[6])).amax());
+            dvs = dvs.max((sm.sun_vel_m_s - Vec3::new(v[7], v[8], v[9])).amax());
+            dvm = dvm.max((sm.moon_vel_m_s - Vec3::new(v[10], v[11], v[12])).amax());
+            n += 1;
+        }
+        println!(
+            "{csv_path}: {n} epochs, max |Δ| Sun {ds:.3e} m, Moon {dm:.3e} m, Sun vel {dvs:.3e} m/s, Moon vel {dvm:.3e} m/s"
+        );
+        assert!(n >= 20);
+        assert!(
+            ds < pos_tol_m && dm < pos_tol_m,
+            "position differences {ds} {dm}"
+        );
+        assert!(
+            dvs < vel_tol_m_s && dvm < vel_tol_m_s,
+            "velocity differences {dvs} {dvm}"
+        );
+        (ds, dm, dvs, dvm, n)
+    }
+
+    #[test]
+    fn agrees_with_jplephem_de405() {
+        let csv = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/ephemeris_jplephem_de405.csv"
+        );
+        compare_csv(&de405(), csv, 1e-3, 1e-9);
+    }
+
+    #[test]
+    fn agrees_with_jpl_spk_de421() {
+        let csv = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/tests/data/ephemeris_jplephem_de421.csv"
+        );
+        let e = Ephemeris::load(DE421).expect("load DE421");
+        compare_csv(&e, csv, 1e-3, 1e-9);
+    }
+
+    /// TDB − TT, seconds, from the two leading periodic terms (Fairhead & Bretagnon).
+    fn tdb_minus_tt_s(tt_j2000_s: f64) -> f64 {
+        let d = tt_j2000_s / SECONDS_PER_DAY;
+        let g = (357.53 + 0.985_600_28 * d).to_radians();
+        0.001_657 * g.sin() + 0.000_014 * (2.0 * g).sin()
+    }
+
+    #[test]
+    fn tt_as_tdb_effect() {
+        // Position error of evaluating the ephemeris at TT instead of TDB, and its effect on the
+        // tidal acceleration on a 6 800 km orbit.
+        let e = de405();
+        let t_nesc = nesc_epoch_tt();
+        let (s, end) = e.window_tdb_j2000_s();
+        let mut worst = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let mut at_nesc = (0.0, 0.0);
+        let r_sat = Vec3::new(-4_292_653.41, 955_168.47, 5_139_356.57);
+        let n = 2000;
+        for i in 0..=n {
+            let t = if i == n {
+                t_nesc
+            } else {
+                s + 86_400.0 + (end - s - 2.0 * 86_400.0) * i as f64 / n as f64
+            };
+            let tt = e.geocentric_sun_moon_j2000(t).unwrap();
+            let tdb = e.geocentric_sun_moon_j2000(t + tdb_minus_tt_s(t)).unwrap();
+            let ds = (tt.sun_pos_m - tdb.sun_pos_m).norm();
+            let dm = (tt.moon_pos_m - tdb.moon_pos_m).norm();
+            let das =
+                (crate::third_body::third_body_accel(&r_sat, &tt.sun_pos_m, e.gm_sun_m3_s2())
+                    - crate::third_body::third_body_accel(
+                        &r_sat,
+                        &tdb.sun_pos_m,
+                        e.gm_sun_m3_s2(),
+                    ))
+                .norm();
+            let dam =
+                (crate::third_body::third_body_accel(&r_sat, &tt.moon_pos_m, e.gm_moon_m3_s2())
+                    - crate::third_body::third_body_accel(
+                        &r_sat,
+                        &tdb.moon_pos_m,
+                        e.gm_moon_m3_s2(),
+                    ))
+                .norm();
+            worst = (
+                worst.0.max(ds),
+                worst.1.max(dm),
+                worst.2.max(das),
+                worst.3.max(dam),
+            );
+            if i == n {
+                at_nesc = (ds, dm);
+            }
+        }
+        println!(
+            "TT-as-TDB: max Sun {:.2} m, Moon {:.3} m; at NESC epoch Sun {:.2} m, Moon {:.3} m; max Δa Sun {:.2e}, Moon {:.2e} m/s²",
+            worst.0, worst.1, at_nesc.0, at_nesc.1, worst.2, worst.3
+        );
+        assert!(worst.0 < 55.0 && worst.1 < 2.0);
+        assert!(worst.2 < 1e-15 && worst.3 < 1e-14);
+    }
+
+    #[test]
+    fn evaluation_is_fast() {
+        let e = de405();
+        let t0 = nesc_epoch_tt();
+        let n = 200_000;
+        let start = std::time::Instant::now();
+        let mut acc = 0.0;
+        for i in 0..n {
+            let sm = e.geocentric_sun_moon_j2000(t0 + i as f64 * 0.125).unwrap();
+            acc += sm.moon_pos_m.x + sm.sun_pos_m.y;
+        }
+        let per_call = start.elapsed().as_secs_f64() / n as f64;
+        println!(
+            "geocentric_sun_moon_j2000: {:.0} ns per call ({acc:.3e})",
+            per_call * 1e9
+        );
+        assert!(per_call < 5e-6, "{per_call} s per call");
+    }
+}
