@@ -1,0 +1,474 @@
+//! Loader for ICGEM `.gfc` gravity-field files (International Centre for Global Earth Models,
+//! format description "ICGEM-Format", Barthelmes & Förste).
+//!
+//! A file is a header (free text, then `keyword value` lines, closed by a line starting with
+//! `end_of_head`) followed by coefficient lines `key L M C S [sigma_C sigma_S] [epoch ...]`.
+//!
+//! Supported: any degree/order, fully normalised coefficients (`norm fully_normalized`, the
+//! default when the keyword is absent), Fortran `D` exponents, `gfc` and `gfct` lines (columns
+//! after `S` — error estimates, reference epochs — are ignored; for `gfct` the value at the
+//! reference epoch is taken), and `trnd`/`dot`/`acos`/`asin` time-variable correction lines, which
+//! are skipped and counted in [`GravityField::ignored_lines`]. Unnormalised fields are rejected.
+//!
+//! Degree-0/1 convention: the evaluator ([`super::harmonics`]) takes C̄00 = 1 exactly and no
+//! degree-1 terms (origin at the centre of mass), as the reference simulation does. So that a
+//! file can never be silently mis-evaluated, the loader *rejects* files whose C̄00 differs from
+//! 1 by more than 1e-12 or whose degree-1 coefficients are non-zero. A missing C̄00 line means 1.
+
+use std::path::Path;
+
+use thiserror::Error;
+
+/// Error while reading a `.gfc` file: names the source and the 1-based line (0 = whole file).
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{source_name}:{line}: {message}")]
+pub struct GfcError {
+    pub source_name: String,
+    pub line: usize,
+    pub message: String,
+}
+
+/// Permanent-tide convention of the C̄20 coefficient (`tide_system` keyword).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TideSystem {
+    TideFree,
+    ZeroTide,
+    MeanTide,
+    Unknown,
+}
+
+/// The `errors` keyword: which error estimates the coefficient lines carry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CoefficientErrors {
+    No,
+    Formal,
+    Calibrated,
+    CalibratedAndFormal,
+}
+
+/// A static spherical-harmonic gravity field with fully normalised coefficients.
+///
+/// `c[n][m]`, `s[n][m]` for `0 ≤ m ≤ n ≤ max_degree` (`c[n].len() == n + 1`); coefficients absent
+/// from the file are zero, except C̄00 which is 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GravityField {
+    /// `modelname` from the header (or the source name when absent).
+    pub name: String,
+    /// Where it was read from (file path or the name given to [`GravityField::from_gfc_str`]).
+    pub source: String,
+    /// `earth_gravity_constant`, m³/s².
+    pub gm_m3_s2: f64,
+    /// `radius` (normalisation radius), m.
+    pub radius_m: f64,
+    pub max_degree: usize,
+    pub tide_system: TideSystem,
+    pub errors: CoefficientErrors,
+    pub c: Vec<Vec<f64>>,
+    pub s: Vec<Vec<f64>>,
+    /// Lines that were read but deliberately not used (time-variable terms, repeated `gfct`
+    /// epochs). Zero for a plain static field.
+    pub ignored_lines: usize,
+}
+
+/// The GEM-T1 field shipped in `data/earth_GEMT1.gfc` (36×36), embedded at compile time.
+pub const GEMT1_GFC: &str = include_str!("../../data/earth_GEMT1.gfc");
+
+fn parse_f64(tok: &str) -> Option<f64> {
+    let v: f64 = if tok.contains(['D', 'd']) {
+        tok.replace(['D', 'd'], "E").parse().ok()?
+    } else {
+        tok.parse().ok()?
+    };
+    v.is_finite().then_some(v)
+}
+
+impl GravityField {
+    /// The embedded GEM-T1 field (see [`GEMT1_GFC`]).
+    pub fn gemt1() -> GravityField {
+        Self::from_gfc_str(GEMT1_GFC, "data/earth_GEMT1.gfc")
+            .expect("embedded GEM-T1 file is valid")
+    }
+
+    /// Read a `.gfc` file.
+    pub fn from_gfc_file(path: impl AsRef<Path>) -> Result<GravityField, GfcError> {
+        let path = path.as_ref();
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| GfcError {
+            source_name: name.clone(),
+            line: 0,
+            message: format!("cannot read file: {e}"),
+        })?;
+        Self::from_gfc_str(&text, &name)
+    }
+
+    /// Parse `.gfc` text; `source_name` is used in error messages and [`GravityField::source`].
+    pub fn from_gfc_str(text: &str, source_name: &str) -> Result<GravityField, GfcError> {
+        let err = |line: usize, message: String| GfcError {
+            source_name: source_name.to_string(),
+            line,
+            message,
+        };
+
+        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
+        let mut modelname: Option<String> = None;
+        let mut gm: Option<f64> = None;
+        let mut radius: Option<f64> = None;
+        let mut max_degree: Option<usize> = None;
+        let mut tide_system = TideSystem::Unknown;
+        let mut errors = CoefficientErrors::No;
+        let mut end_of_head = None;
+        let mut last_line = 0;
+
+        for (ln, raw) in lines.by_ref() {
+            last_line = ln;
+            let mut toks = raw.split_whitespace();
+            let Some(key) = toks.next() else { continue };
+            let value = toks.next();
+            let need = |what: &str| {
+                value.ok_or_else(|| err(ln, format!("header keyword `{what}` has no value")))
+            };
+            match key {
+                k if k.starts_with("end_of_head") => {
+                    end_of_head = Some(ln);
+                    break;
+                }
+                "product_type" => {
+                    let v = need(key)?;
+                    if v != "gravity_field" {
+                        return Err(err(
+                            ln,
+                            format!("product_type `{v}` is not a gravity_field"),
+                        ));
+                    }
+                }
+                "modelname" => modelname = value.map(str::to_string),
+                "earth_gravity_constant" | "radius" => {
+                    let v = need(key)?;
+                    let x = parse_f64(v)
+                        .filter(|x| *x > 0.0)
+                        .ok_or_else(|| err(ln, format!("bad number `{v}` for `{key}`")))?;
+                    if key == "radius" {
+                        radius = Some(x);
+                    } else {
+                        gm = Some(x);
+                    }
+                }
+                "max_degree" => {
+                    let v = need(key)?;
+                    max_degree = Some(
+                        v.parse()
+                            .map_err(|_| err(ln, format!("bad integer `{v}` for `max_degree`")))?,
+                    );
+                }
+                "norm" => {
+                    match need(key)? {
+                        "fully_normalized" => {}
+                        "unnormalized" => return Err(err(
+                            ln,
+                            "unnormalized coefficients are not supported (need fully_normalized)"
+                                .into(),
+                        )),
+                        v => return Err(err(ln, format!("unknown norm `{v}`"))),
+                    }
+                }
+                "tide_system" => {
+                    tide_system = match need(key)? {
+                        "tide_free" => TideSystem::TideFree,
+                        "zero_tide" => TideSystem::ZeroTide,
+                        "mean_tide" => TideSystem::MeanTide,
+                        _ => TideSystem::Unknown,
+                    }
+                }
+                "errors" => {
+                    errors = match need(key)? {
+                        "no" => CoefficientErrors::No,
+                        "formal" => CoefficientErrors::Formal,
+                        "calibrated" => CoefficientErrors::Calibrated,
+                        "calibrated_and_formal" => CoefficientErrors::CalibratedAndFormal,
+                        v => return Err(err(ln, format!("unknown errors kind `{v}`"))),
+                    }
+                }
+                // `format`, `key`, `comment`, `generating_institute`, free text: not needed.
+                _ => {}
+            }
+        }
+
+        let Some(head_line) = end_of_head else {
+            return Err(err(last_line, "missing `end_of_head` line".into()));
+        };
+        let gm =
+            gm.ok_or_else(|| err(head_line, "header lacks `earth_gravity_constant`".into()))?;
+        let radius = radius.ok_or_else(|| err(head_line, "header lacks `radius`".into()))?;
+        let max_degree =
+            max_degree.ok_or_else(|| err(head_line, "header lacks `max_degree`".into()))?;
+
+        let mut c: Vec<Vec<f64>> = (0..=max_degree).map(|n| vec![0.0; n + 1]).collect();
+        let mut s: Vec<Vec<f64>> = (0..=max_degree).map(|n| vec![0.0; n + 1]).collect();
+        // Line number where each coefficient was set (0 = not set).
+        let mut set_at: Vec<Vec<usize>> = (0..=max_degree).map(|n| vec![0; n + 1]).collect();
+        c[0][0] = 1.0;
+        let mut ignored_lines = 0;
+
+        for (ln, raw) in lines {
+            let toks: Vec<&str> = raw.split_whitespace().collect();
+            let Some(&key) = toks.first() else { continue };
+            match key {
+                "gfc" | "gfct" => {}
+                "trnd" | "dot" | "acos" | "asin" => {
+                    ignored_lines += 1;
+                    continue;
+                }
+                _ => return Err(err(ln, format!("unknown data line key `{key}`"))),
+            }
+            if toks.len() < 5 {
+                return Err(err(
+                    ln,
+                    format!(
+                        "`{key}` line needs L M C S, found {} fields",
+                        toks.len() - 1
+                    ),
+                ));
+            }
+            let n: usize = toks[1]
+                .parse()
+                .map_err(|_| err(ln, format!("bad degree `{}`", toks[1])))?;
+            let m: usize = toks[2]
+                .parse()
+                .map_err(|_| err(ln, format!("bad order `{}`", toks[2])))?;
+            if n > max_degree {
+                return Err(err(
+                    ln,
+                    format!("degree {n} exceeds max_degree {max_degree}"),
+                ));
+            }
+            if m > n {
+                return Err(err(ln, format!("order {m} exceeds degree {n}")));
+            }
+            let cv = parse_f64(toks[3])
+                .ok_or_else(|| err(ln, format!("bad number `{}` for C", toks[3])))?;
+            let sv = parse_f64(toks[4])
+                .ok_or_else(|| err(ln, format!("bad number `{}` for S", toks[4])))?;
+            if set_at[n][m] != 0 {
+                if key == "gfct" {
+                    // ICGEM 2.0 repeats `gfct` per validity interval: keep the first.
+                    ignored_lines += 1;
+                    continue;
+                }
+                return Err(err(
+                    ln,
+                    format!(
+                        "duplicate coefficient ({n},{m}), first given on line {}",
+                        set_at[n][m]
+                    ),
+                ));
+            }
+            if n == 0 && (cv - 1.0).abs() > 1e-12 {
+                return Err(err(
+                    ln,
+                    format!("C00 = {cv} not supported: the evaluator assumes C00 = 1"),
+                ));
+            }
+            if n == 1 && (cv != 0.0 || sv != 0.0) {
+                return Err(err(
+                    ln,
+                    format!("non-zero degree-1 coefficient ({n},{m}) not supported: the evaluator assumes a centre-of-mass origin"),
+                ));
+            }
+            c[n][m] = if n == 0 { 1.0 } else { cv };
+            s[n][m] = if m == 0 { 0.0 } else { sv };
+            set_at[n][m] = ln;
+        }
+
+        Ok(GravityField {
+            name: modelname.unwrap_or_else(|| source_name.to_string()),
+            source: source_name.to_string(),
+            gm_m3_s2: gm,
+            radius_m: radius,
+            max_degree,
+            tide_system,
+            errors,
+            c,
+            s,
+            ignored_lines,
+        })
+    }
+
+    /// A copy truncated to degree `degree` (coefficients of higher degree dropped).
+    pub fn truncated(&self, degree: usize) -> GravityField {
+        let d = degree.min(self.max_degree);
+        GravityField {
+            max_degree: d,
+            c: self.c[..=d].to_vec(),
+            s: self.s[..=d].to_vec(),
+            ..self.clone()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const HEAD: &str = "product_type gravity_field\nmodelname T\nearth_gravity_constant 3.986004415E+14\nradius 6378136.3\nmax_degree 3\nnorm fully_normalized\n";
+
+    fn load(body: &str) -> Result<GravityField, GfcError> {
+        GravityField::from_gfc_str(body, "test.gfc")
+    }
+
+    #[test]
+    fn gemt1_loads() {
+        let f = GravityField::from_gfc_file(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/data/earth_GEMT1.gfc"
+        ))
+        .unwrap();
+        assert_eq!(f.name, "GEM-T1");
+        assert_eq!(f.max_degree, 36);
+        assert_eq!(f.gm_m3_s2, 3.98600436e14);
+        assert_eq!(f.radius_m, 6378137.0);
+        assert_eq!(f.tide_system, TideSystem::TideFree);
+        assert_eq!(f.errors, CoefficientErrors::No);
+        assert_eq!(f.c[0][0], 1.0);
+        assert_eq!(f.c[2][0], -4.84164990600e-4);
+        assert_eq!(f.c[2][1], -1.7e-10);
+        assert_eq!(f.s[2][1], 1.19e-9);
+        assert_eq!(f.s[2][2], -1.39983970000e-6);
+        assert_eq!(f.c[36][36], 1.48368460000e-10);
+        assert_eq!(f.s[36][36], 4.19666900000e-10);
+        assert_eq!(f.ignored_lines, 0);
+        assert_eq!(f, GravityField::gemt1().with_source(&f.source));
+    }
+
+    impl GravityField {
+        fn with_source(mut self, s: &str) -> Self {
+            self.source = s.to_string();
+            self
+        }
+    }
+
+    /// A second field in the style of the EGM2008 distribution file: free text before the
+    /// keywords, error columns, Fortran `D` exponents, a `gfct` line with an epoch and a trend
+    /// line (both tolerated), unsorted lines and a missing C00.
+    #[test]
+    fn egm2008_style_field_loads() {
+        let text = "\
+This file is part of a synthetic test: EGM2008-like header.
+   Some free text: radius of the Earth is not a keyword here.
+product_type             gravity_field
+modelname                EGM2008
+earth_gravity_constant   0.3986004415E+15
+radius                   0.63781363E+07
+max_degree               4
+errors                   calibrated
+norm                     fully_normalized
+tide_system              tide_free
+format                   icgem1.0
+key     L    M    C                   S                   sigma C    sigma S
+end_of_head =======================================================================
+gfc     2    0   -0.484165143790815D-03  0.000000000000000D+00  0.7481239490D-11  0.0000000000D+00
+gfc     2    1   -0.206615509074176D-09  0.138441389137979D-08  0.7063781502D-11  0.7348347201D-11
+gfc     2    2    0.243938357328313D-05 -0.140027370385934D-05  0.7230231722D-11  0.7425816951D-11
+gfct    3    0    0.957161207093473D-06  0.000000000000000D+00  0.5731430751D-11  0.0000000000D+00 20000101.0000
+trnd    3    0    1.0D-12 0.0 0.0 0.0
+gfc     4    4   -0.188560802735D-06  0.308853169333D-06  1.0D-12 1.0D-12
+gfc     1    0    0.0 0.0 0.0 0.0
+gfc     4    0    0.540003243939D-06  0.0 1.0D-12 0.0
+";
+        let f = load(text).unwrap();
+        assert_eq!(f.name, "EGM2008");
+        assert_eq!(f.gm_m3_s2, 3.986004415e14);
+        assert_eq!(f.radius_m, 6378136.3);
+        assert_eq!(f.max_degree, 4);
+        assert_eq!(f.errors, CoefficientErrors::Calibrated);
+        assert_eq!(f.c[0][0], 1.0);
+        assert_eq!(f.c[2][0], -0.484165143790815e-3);
+        assert_eq!(f.s[2][2], -0.140027370385934e-5);
+        assert_eq!(f.c[3][0], 0.957161207093473e-6);
+        assert_eq!(f.c[4][4], -0.188560802735e-6);
+        assert_eq!(f.c[3][3], 0.0);
+        assert_eq!(f.ignored_lines, 1);
+        // The evaluator accepts it at full and truncated size.
+        let mut g = super::super::SphericalHarmonicGravity::new(&f, 4, 4).unwrap();
+        let a = g.acceleration(&crate::math::Vec3::new(7.0e6, 1.0e5, 2.0e5));
+        assert!(a.norm() > 7.9 && a.norm() < 8.2);
+    }
+
+    fn line_of(r: Result<GravityField, GfcError>) -> (usize, String) {
+        let e = r.unwrap_err();
+        assert_eq!(e.source_name, "test.gfc");
+        let shown = e.to_string();
+        assert!(
+            shown.starts_with(&format!("test.gfc:{}: ", e.line)),
+            "{shown}"
+        );
+        (e.line, e.message)
+    }
+
+    #[test]
+    fn missing_end_of_head() {
+        let (l, m) = line_of(load(&format!("{HEAD}gfc 2 0 1e-3 0\n")));
+        assert_eq!(l, 7);
+        assert!(m.contains("end_of_head"), "{m}");
+    }
+
+    #[test]
+    fn bad_numbers() {
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\ngfc 2 0 -4.8x-4 0\n")));
+        assert_eq!(l, 8);
+        assert!(m.contains("bad number `-4.8x-4`"), "{m}");
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\n\ngfc 2 0 nan 0\n")));
+        assert_eq!(l, 9);
+        assert!(m.contains("bad number"), "{m}");
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\ngfc 2 a 0 0\n")));
+        assert_eq!((l, m.contains("bad order")), (8, true), "{m}");
+        let (l, m) = line_of(load(&HEAD.replace("6378136.3", "6378x")));
+        assert_eq!((l, m.contains("radius")), (4, true), "{m}");
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\ngfc 2 0 1e-3\n")));
+        assert_eq!((l, m.contains("needs L M C S")), (8, true), "{m}");
+    }
+
+    #[test]
+    fn degree_and_order_limits() {
+        let (l, m) = line_of(load(&format!(
+            "{HEAD}end_of_head\ngfc 2 0 1e-3 0\ngfc 4 0 1e-7 0\n"
+        )));
+        assert_eq!(l, 9);
+        assert!(m.contains("degree 4 exceeds max_degree 3"), "{m}");
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\ngfc 2 3 1e-3 0\n")));
+        assert_eq!(
+            (l, m.contains("order 3 exceeds degree 2")),
+            (8, true),
+            "{m}"
+        );
+        let (l, m) = line_of(load(&format!(
+            "{HEAD}end_of_head\ngfc 2 0 1e-3 0\ngfc 2 0 1e-3 0\n"
+        )));
+        assert_eq!(
+            (l, m.contains("duplicate") && m.contains("line 8")),
+            (9, true),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn unsupported_fields() {
+        let (l, m) = line_of(load(&HEAD.replace("fully_normalized", "unnormalized")));
+        assert_eq!(l, 6);
+        assert!(m.contains("unnormalized"), "{m}");
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\ngfc 0 0 0.99 0\n")));
+        assert_eq!((l, m.contains("C00")), (8, true), "{m}");
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\ngfc 1 1 1e-9 0\n")));
+        assert_eq!((l, m.contains("degree-1")), (8, true), "{m}");
+        let (l, m) = line_of(load(&HEAD.replace("radius 6378136.3\n", "")));
+        assert_eq!((l, m.contains("end_of_head")), (5, true), "{m}");
+        let (l, m) = line_of(load(&format!(
+            "{}end_of_head\n",
+            HEAD.replace("radius 6378136.3\n", "")
+        )));
+        assert_eq!((l, m.contains("radius")), (6, true), "{m}");
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\nxyz 2 0 1 0\n")));
+        assert_eq!((l, m.contains("unknown data line key")), (8, true), "{m}");
+        let e = GravityField::from_gfc_file("/nonexistent/x.gfc").unwrap_err();
+        assert_eq!((e.line, e.source_name.as_str()), (0, "/nonexistent/x.gfc"));
+    }
+}
