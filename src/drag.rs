@@ -1,1 +1,123 @@
-//! Aerodynamic drag. Work in progress.
+//! Ballistic aerodynamic drag in a co-rotating atmosphere.
+//!
+//! The atmosphere rotates rigidly with the Earth at every altitude: its wind at position `r`
+//! is `ω × r`. The rotation axis is an input (a vector in the frame of `r` and `v`), so the
+//! caller chooses: in J2000 the axis that rotates is the pole of the true-of-date / Earth-fixed
+//! frame (`ω · T_J2000→ECEFᵀ ẑ`), which is ~0.1° from J2000 ẑ in 2007 (the wind, ~500 m/s, then
+//! changes direction by ~1 m/s — 1e-4 of the relative speed).
+
+use crate::math::Vec3;
+
+/// Earth rotation rate used for the co-rotating atmosphere, rad/s.
+pub const EARTH_ROTATION_RATE: f64 = 7.292115146706388e-5;
+
+/// Ballistic properties of a vehicle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BallisticDrag {
+    /// Drag coefficient.
+    pub cd: f64,
+    /// Reference area, m².
+    pub area_m2: f64,
+    /// Mass, kg.
+    pub mass_kg: f64,
+}
+
+impl BallisticDrag {
+    /// Ballistic coefficient m / (Cd A), kg/m².
+    pub fn ballistic_coefficient(&self) -> f64 {
+        self.mass_kg / (self.cd * self.area_m2)
+    }
+
+    /// Drag acceleration for `density` (kg/m³) and velocity relative to the air `v_rel` (m/s).
+    pub fn acceleration(&self, density: f64, v_rel: &Vec3) -> Vec3 {
+        drag_acceleration(density, v_rel, self.cd, self.area_m2, self.mass_kg)
+    }
+}
+
+/// Angular-velocity vector of the Earth: `rate` about the unit-normalised `pole`.
+pub fn earth_angular_velocity(pole: &Vec3, rate: f64) -> Vec3 {
+    pole.normalize() * rate
+}
+
+/// Velocity of the co-rotating atmosphere at `r`: `ω × r`.
+pub fn atmosphere_wind(omega: &Vec3, r: &Vec3) -> Vec3 {
+    omega.cross(r)
+}
+
+/// Velocity relative to the co-rotating atmosphere: `v − ω × r`.
+pub fn relative_velocity(r: &Vec3, v: &Vec3, omega: &Vec3) -> Vec3 {
+    v - omega.cross(r)
+}
+
+/// Ballistic drag acceleration `a = −½ ρ |v_rel| v_rel Cd A / m`, m/s².
+pub fn drag_acceleration(density: f64, v_rel: &Vec3, cd: f64, area_m2: f64, mass_kg: f64) -> Vec3 {
+    v_rel * (-0.5 * density * v_rel.norm() * cd * area_m2 / mass_kg)
+}
+
+/// Density recovered from a drag acceleration: `ρ = 2 m |a| / (Cd A |v_rel|²)` (the inverse of
+/// [`drag_acceleration`]; used to check against reference logs).
+pub fn density_from_drag(accel: &Vec3, v_rel: &Vec3, cd: f64, area_m2: f64, mass_kg: f64) -> f64 {
+    2.0 * mass_kg * accel.norm() / (cd * area_m2 * v_rel.norm_squared())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn drag_opposes_relative_velocity_with_analytic_magnitude() {
+        let v_rel = Vec3::new(120.0, -7400.0, 1500.0);
+        let (rho, cd, area, mass) = (3.2e-12, 2.2, 4.0, 500.0);
+        let a = drag_acceleration(rho, &v_rel, cd, area, mass);
+        // Direction: exactly anti-parallel.
+        let cos = a.dot(&v_rel) / (a.norm() * v_rel.norm());
+        assert!((cos + 1.0).abs() < 1e-15);
+        assert!(a.cross(&v_rel).norm() <= 1e-12 * a.norm() * v_rel.norm());
+        // Magnitude: ½ ρ v² Cd A / m.
+        let v2 = v_rel.norm_squared();
+        let expected = 0.5 * rho * v2 * cd * area / mass;
+        assert!(((a.norm() - expected) / expected).abs() < 1e-15);
+        // Sphere of NESC 6B/6C: m/(Cd A) = 50 kg/m²; at 7.5 km/s and 1e-11 kg/m³, 5.6e-6 m/s².
+        let sphere = BallisticDrag {
+            cd: 0.02,
+            area_m2: 1.0,
+            mass_kg: 1.0,
+        };
+        assert_eq!(sphere.ballistic_coefficient(), 50.0);
+        let a_s = sphere.acceleration(1e-11, &Vec3::new(7500.0, 0.0, 0.0));
+        assert!((a_s.x + 0.5 * 1e-11 * 7500.0f64.powi(2) / 50.0).abs() < 1e-20 && a_s.y == 0.0);
+        // Inverse.
+        let rho_back = density_from_drag(&a, &v_rel, cd, area, mass);
+        assert!(((rho_back - rho) / rho).abs() < 1e-14);
+        // Zero relative velocity and zero density give zero.
+        assert_eq!(
+            drag_acceleration(rho, &Vec3::zeros(), cd, area, mass),
+            Vec3::zeros()
+        );
+        assert_eq!(
+            drag_acceleration(0.0, &v_rel, cd, area, mass),
+            Vec3::zeros()
+        );
+    }
+
+    #[test]
+    fn co_rotating_wind() {
+        let omega = earth_angular_velocity(&Vec3::new(0.0, 0.0, 2.0), EARTH_ROTATION_RATE);
+        assert_eq!(omega, Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE));
+        // On the equator at 6778 km the air moves east at ω r ≈ 494 m/s.
+        let r = Vec3::new(6_778_137.0, 0.0, 0.0);
+        let w = atmosphere_wind(&omega, &r);
+        assert!((w - Vec3::new(0.0, EARTH_ROTATION_RATE * 6_778_137.0, 0.0)).norm() < 1e-9);
+        // Over the pole there is no wind; the wind is always perpendicular to r and ω.
+        assert!(atmosphere_wind(&omega, &Vec3::new(0.0, 0.0, 7e6)).norm() < 1e-12);
+        let r2 = Vec3::new(-4_315_967.74, 960_356.20, 5_167_269.53);
+        let w2 = atmosphere_wind(&omega, &r2);
+        assert!(w2.dot(&r2).abs() < 1e-6 && w2.dot(&omega).abs() < 1e-15);
+        let v = Vec3::new(129.091037, -7491.513855, 1452.515654);
+        assert!((relative_velocity(&r2, &v, &omega) - (v - w2)).norm() < 1e-12);
+        // A tilted pole: the wind follows the axis given.
+        let tilted = earth_angular_velocity(&Vec3::new(0.0, 1e-3, 1.0), EARTH_ROTATION_RATE);
+        assert!((tilted.norm() - EARTH_ROTATION_RATE).abs() < 1e-20);
+        assert!(atmosphere_wind(&tilted, &r2).dot(&tilted).abs() < 1e-12);
+    }
+}

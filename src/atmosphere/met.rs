@@ -1,0 +1,957 @@
+//! NASA Marshall Engineering Thermosphere, version 2.0 (Owens, NASA/TM-2002-211786), a
+//! Jacchia-1970 static-diffusion model with the Jacchia-1971 seasonal-latitudinal variations.
+//!
+//! Written from the report's equations (its numbering is quoted as "eq. N" below). Where the
+//! report leaves a detail open, or the reference simulation (JEOD) is known to differ from the
+//! report, the choice made here is stated at the point of use. Summary:
+//!
+//! * **Inputs.** Daily F10.7 (the *previous day's* value, solar flux units), the centred mean
+//!   F10.7 over six solar rotations (162 days, ±81 days — the NESC cases call it the "81-day
+//!   mean"; they set it equal to the daily value), a geomagnetic index — 3-hourly `ap` (linear)
+//!   or `Kp` (logarithmic), from ≈6.7 h before the time of interest — UTC, geodetic latitude,
+//!   longitude (east positive) and altitude. Valid altitudes: 90–2 500 km (typed error outside).
+//! * **Sun.** Computed inside from UTC, as MET does. Two routines are provided
+//!   ([`SolarPositionModel`]). `Reference` is what the reference simulation (JEOD's MET) uses —
+//!   the older MET/MSFC-J70 routine: celestial longitude from a one-term equation of centre,
+//!   obliquity 23.4523° − 0.013° T (T in Julian centuries from J1900 to 0h UTC of the date),
+//!   and the hour angle from Newcomb's Greenwich mean sidereal time at the UTC instant. `MetV2`
+//!   is the low-precision Astronomical-Almanac routine of the report (§3.4, eqs. 32–40), which
+//!   reproduces the report's sample calculation. They differ by ≲ 0.01° in declination and
+//!   ≲ 0.05° in hour angle, ≲ 2e-4 in density. Both count `d` (eqs. 24, 28) as the whole day
+//!   number of the year, 1 on 1 January (see [`SolarAngles::day_of_year`]).
+//! * **Typographical fixes.** Eq. 11 prints `Tx = a + b T∞ + c exp(k T∞)`; Jacchia (1970) and
+//!   the reference have `Tx = a + b T∞ − c exp(−k T∞)` (the printed form gives Tx > T∞). Eq. 7's
+//!   sixth coefficient is printed 1.0544e-6; 1.5044e-6 (Jacchia, reference) reproduces the
+//!   report's sample output.
+//! * **Integration.** Barometric (90–105 km) and diffusion (above 105 km) integrals by composite
+//!   Gauss–Legendre quadrature on the MET cells 90/105/125/160/200/300/500/1 500/2 500 km with
+//!   4, 5, 6, 6, 6, 6, 6, 6 points (the last cell used is truncated at the altitude).
+//! * **Against the reference.** Density agrees with the NESC 6B reference rows to 1.6e-6
+//!   (1.5e-6 of it is the reference's lower-boundary factor rounded to 2.1926e-5), provided the
+//!   caller does as the reference: the atmosphere (density *and* wind ω ẑ_J2000 × r) evaluated
+//!   once per integration step from the step-start state and held over the RK4 stages.
+//! * **Outputs.** [`MetState`]: exospheric and local temperature, number densities, mean
+//!   molecular weight, total mass density, pressure; [`MetState::thermodynamics`] for the
+//!   report's auxiliary quantities.
+
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
+
+use super::AtmosphereError;
+use crate::geodetic::Geodetic;
+use crate::time::{JD_J2000, SECONDS_PER_DAY};
+
+/// Lowest altitude of the model, m.
+pub const MET_MIN_ALTITUDE_M: f64 = 90_000.0;
+/// Highest altitude of the model, m.
+pub const MET_MAX_ALTITUDE_M: f64 = 2_500_000.0;
+
+/// Universal gas constant used by MET, J/(K·mol).
+const R_GAS: f64 = 8.31432;
+/// Avogadro's number as used by Jacchia (and by the reference), 1/mol.
+const AVOGADRO: f64 = 6.02257e23;
+/// Gravity at the MET "sea level", m/s², and the matching effective Earth radius, km (§3.1.3).
+const G0: f64 = 9.80665;
+const RE_KM: f64 = 6356.766;
+/// Lower boundary: density (kg/m³), temperature (K), mean molecular mass (g/mol).
+const RHO_90: f64 = 3.46e-6;
+const T_90: f64 = 183.0;
+const M_90: f64 = 28.878;
+/// Sea-level mean molecular mass used by the partition equations 2–4, g/mol.
+const M_SEA_LEVEL: f64 = 28.96;
+/// Altitude of the temperature inflection point, km.
+const Z_X: f64 = 125.0;
+/// Top of the mixed (barometric) region, km.
+const Z_BARO: f64 = 105.0;
+/// Tropical year, days.
+const TROPICAL_YEAR_D: f64 = 365.2422;
+/// Obliquity used in the helium seasonal-latitudinal variation (eq. 29), rad (23.44°).
+const OBLIQUITY_HE: f64 = 0.4091;
+/// Smallest number density reported, m⁻³ (1 cm⁻³, the floor of the MET program: the report's
+/// sample prints H = 0.1000E+07 m⁻³ below 500 km, where H is not computed).
+const MIN_NUMBER_DENSITY: f64 = 1.0e6;
+
+/// Mean molecular mass polynomial in (z − 100 km), 90 ≤ z ≤ 105 km (eq. 7). The report prints
+/// the sixth coefficient as 1.0544e-6; Jacchia (1970) and the reference use 1.5044e-6, which is
+/// the value that reproduces the report's own sample output (see the tests).
+const MOL_WT_COEFFS: [f64; 7] = [
+    28.15204, -0.085586, 1.284e-4, -1.0056e-5, -1.021e-5, 1.5044e-6, 9.9826e-8,
+];
+
+/// Species, in the report's output order.
+const N_SPECIES: usize = 6;
+const I_N2: usize = 0;
+const I_O2: usize = 1;
+const I_O: usize = 2;
+const I_AR: usize = 3;
+const I_HE: usize = 4;
+const I_H: usize = 5;
+/// Molecular masses, g/mol.
+const SPECIES_MASS: [f64; N_SPECIES] = [28.0134, 31.9988, 15.9994, 39.948, 4.0026, 1.00797];
+/// Sea-level volume fractions of N2, O2, Ar, He (§3.1.1).
+const Q_N2: f64 = 0.78110;
+const Q_O2: f64 = 0.20955;
+const Q_AR: f64 = 0.009343;
+const Q_HE: f64 = 1.289e-5;
+/// Thermal diffusion factor of helium (eq. 5).
+const ALPHA_HE: f64 = -0.38;
+
+/// Geomagnetic activity index and its type (the MET "geomagnetic index type" 1 = Kp, 2 = ap).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GeomagneticIndex {
+    /// Linear 3-hourly planetary index ap (0–400); NESC gives "Ap" and uses it here.
+    Ap(f64),
+    /// Logarithmic planetary index Kp (0–9).
+    Kp(f64),
+}
+
+/// Which solar-position routine turns UTC into solar declination and hour angle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolarPositionModel {
+    /// The routine of the reference simulation (JEOD's MET, inherited from MET-1988 / MSFC-J70).
+    /// Use this to reproduce the NESC reference runs.
+    #[default]
+    Reference,
+    /// The MET-V2.0 report's low-precision Astronomical-Almanac routine (§3.4), evaluated at
+    /// the full UTC instant (`n` = JD − 2451545.0 including the fraction of the day). This is
+    /// the routine that reproduces the report's sample calculation (§4.3).
+    MetV2,
+}
+
+/// Solar and geomagnetic activity plus the solar-position routine: everything MET needs besides
+/// time and place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetModel {
+    /// Daily 10.7 cm solar radio flux of the previous day, 1e-22 W m⁻² Hz⁻¹.
+    pub f107: f64,
+    /// Centred mean F10.7 over six solar rotations (162 days).
+    pub f107_avg: f64,
+    /// Geomagnetic index from ≈6.7 h before the time of interest.
+    pub geomagnetic: GeomagneticIndex,
+    /// Solar-position routine.
+    pub solar_position: SolarPositionModel,
+}
+
+/// Number densities of the six MET species, m⁻³.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SpeciesDensities {
+    pub n2: f64,
+    pub o2: f64,
+    pub o: f64,
+    pub ar: f64,
+    pub he: f64,
+    pub h: f64,
+}
+
+/// MET output at one point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetState {
+    /// Exospheric temperature T∞, K.
+    pub exospheric_temperature: f64,
+    /// Local temperature, K.
+    pub temperature: f64,
+    /// Species number densities, m⁻³.
+    pub number_density: SpeciesDensities,
+    /// Mean molecular weight, kg/kmol.
+    pub mean_molecular_weight: f64,
+    /// Total mass density, kg/m³.
+    pub density: f64,
+    /// Total pressure p = ρ R T / M, Pa.
+    pub pressure: f64,
+    /// Geodetic altitude of the evaluation, m.
+    pub altitude_m: f64,
+}
+
+/// The report's optional thermodynamic quantities (§3.5, eqs. 41–45).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetThermodynamics {
+    /// Local gravity of the model (eq. 10), m/s².
+    pub gravity: f64,
+    /// Ratio of specific heats (eq. 43).
+    pub gamma: f64,
+    /// Pressure scale height (eq. 42), m.
+    pub scale_height: f64,
+    /// Specific heat at constant pressure, m² s⁻² K⁻¹.
+    pub cp: f64,
+    /// Specific heat at constant volume, m² s⁻² K⁻¹.
+    pub cv: f64,
+}
+
+/// Solar declination and Greenwich hour angle (local hour angle = Greenwich + east longitude),
+/// plus the day count of the year the semiannual and seasonal terms use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolarAngles {
+    /// Solar declination, rad.
+    pub declination: f64,
+    /// Hour angle of the Sun at the Greenwich meridian, rad.
+    pub greenwich_hour_angle: f64,
+    /// `d` of eqs. 24 and 28: the whole-day number of the date in its year, 1 on 1 January.
+    /// The report's text calls `d` "days since January 1, not the day number", but its sample
+    /// output is reproduced only with the day number (20 for 20 January; 19.8 gives T∞ 0.06 K
+    /// lower), which is also what the reference does.
+    pub day_of_year: f64,
+}
+
+impl MetModel {
+    /// MET with the reference solar-position routine and a linear `ap` index.
+    pub fn new(f107: f64, f107_avg: f64, ap: f64) -> Self {
+        Self {
+            f107,
+            f107_avg,
+            geomagnetic: GeomagneticIndex::Ap(ap),
+            solar_position: SolarPositionModel::Reference,
+        }
+    }
+
+    /// Evaluate MET at UTC `utc_j2000_s` (seconds since J2000 in the UTC scale, as
+    /// [`crate::time::TimeModel::utc_j2000_s`]) and geodetic latitude/longitude (rad, east
+    /// positive) and altitude (m). Allocation-free.
+    pub fn evaluate(
+        &self,
+        utc_j2000_s: f64,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<MetState, AtmosphereError> {
+        check_altitude(altitude_m)?;
+        let sun = solar_angles(utc_j2000_s, self.solar_position);
+        self.evaluate_with_sun(&sun, latitude_rad, longitude_rad, altitude_m)
+    }
+
+    /// [`MetModel::evaluate`] at WGS-84 geodetic coordinates.
+    pub fn evaluate_geodetic(
+        &self,
+        utc_j2000_s: f64,
+        g: &Geodetic,
+    ) -> Result<MetState, AtmosphereError> {
+        self.evaluate(utc_j2000_s, g.lat_rad, g.lon_rad, g.alt_m)
+    }
+
+    /// Evaluate MET with solar angles supplied by the caller.
+    pub fn evaluate_with_sun(
+        &self,
+        sun: &SolarAngles,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<MetState, AtmosphereError> {
+        check_altitude(altitude_m)?;
+        if !(latitude_rad.is_finite() && longitude_rad.is_finite()) {
+            return Err(AtmosphereError::NonFiniteInput);
+        }
+        let hour_angle = wrap_pi(sun.greenwich_hour_angle + longitude_rad);
+        let t_inf = exospheric_temperature(
+            self.f107,
+            self.f107_avg,
+            self.geomagnetic,
+            latitude_rad,
+            sun.declination,
+            hour_angle,
+            sun.day_of_year,
+        );
+        if !t_inf.is_finite() {
+            return Err(AtmosphereError::NonFiniteInput);
+        }
+        Ok(jacchia(
+            t_inf,
+            altitude_m / 1000.0,
+            latitude_rad,
+            sun.declination,
+            sun.day_of_year,
+        ))
+    }
+}
+
+impl MetState {
+    /// The report's thermodynamic quantities at this point (eqs. 10, 41–45).
+    pub fn thermodynamics(&self) -> MetThermodynamics {
+        let z = self.altitude_m / 1000.0;
+        let gravity = gravity(z);
+        let n = &self.number_density;
+        let mono = n.o + n.ar + n.he + n.h;
+        let di = n.o2 + n.n2;
+        let gamma = (1.67 * mono + 1.4 * di) / (mono + di);
+        let scale_height = self.pressure / (self.density * gravity);
+        let cv = scale_height * gravity / ((gamma - 1.0) * self.temperature);
+        MetThermodynamics {
+            gravity,
+            gamma,
+            scale_height,
+            cp: gamma * cv,
+            cv,
+        }
+    }
+}
+
+fn check_altitude(altitude_m: f64) -> Result<(), AtmosphereError> {
+    if !altitude_m.is_finite() {
+        return Err(AtmosphereError::NonFiniteInput);
+    }
+    if !(MET_MIN_ALTITUDE_M..=MET_MAX_ALTITUDE_M).contains(&altitude_m) {
+        return Err(AtmosphereError::AltitudeOutOfRange {
+            altitude_m,
+            min_m: MET_MIN_ALTITUDE_M,
+            max_m: MET_MAX_ALTITUDE_M,
+        });
+    }
+    Ok(())
+}
+
+/// Wrap an angle to (−π, π].
+fn wrap_pi(a: f64) -> f64 {
+    let w = (a + PI).rem_euclid(TAU) - PI;
+    if w <= -PI {
+        w + TAU
+    } else {
+        w
+    }
+}
+
+/// Proleptic-Gregorian civil year of a day count since 1970-01-01 (Hinnant's algorithm), and
+/// the day count of 1 January of that year.
+fn year_start_days(days_since_1970: i64) -> i64 {
+    let z = days_since_1970 + 719_468;
+    let era = z.div_euclid(146_097);
+    let doe = z - era * 146_097;
+    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
+    let doy_from_march = doe - (365 * yoe + yoe / 4 - yoe / 100);
+    let mp = (5 * doy_from_march + 2) / 153;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = yoe + era * 400 + i64::from(month <= 2);
+    days_from_civil(year, 1, 1)
+}
+
+/// Days since 1970-01-01 of a proleptic-Gregorian date (Hinnant's algorithm).
+fn days_from_civil(y: i64, m: i64, d: i64) -> i64 {
+    let y = if m <= 2 { y - 1 } else { y };
+    let era = y.div_euclid(400);
+    let yoe = y - era * 400;
+    let mp = if m > 2 { m - 3 } else { m + 9 };
+    let doy = (153 * mp + 2) / 5 + d - 1;
+    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
+    era * 146_097 + doe - 719_468
+}
+
+/// Julian date of 1970-01-01 0h.
+const JD_1970: f64 = 2_440_587.5;
+
+/// Solar declination, Greenwich hour angle and day-of-year count at UTC `utc_j2000_s`.
+pub fn solar_angles(utc_j2000_s: f64, model: SolarPositionModel) -> SolarAngles {
+    // Split into whole UTC days (since 1970-01-01) and the fraction of the day, keeping the
+    // fraction exact from the seconds count rather than from a Julian date.
+    let secs_since_1970 = utc_j2000_s + (JD_J2000 - JD_1970) * SECONDS_PER_DAY;
+    let day_index = (secs_since_1970 / SECONDS_PER_DAY).floor();
+    let fraction_of_day = (secs_since_1970 - day_index * SECONDS_PER_DAY) / SECONDS_PER_DAY;
+    let day_index_i = day_index as i64;
+    let jd_midnight = JD_1970 + day_index;
+    let days_into_year = (day_index_i - year_start_days(day_index_i)) as f64; // 0 on 1 January
+    let deg = PI / 180.0;
+    match model {
+        SolarPositionModel::Reference => {
+            // Julian centuries from J1900.0 (JD 2415020.0) to 0h UTC of the date.
+            let t = (jd_midnight - 2_415_020.0) / 36_525.0;
+            // Days since 1956-12-31 0h UTC.
+            let fmjd = jd_midnight - 2_435_838.5 + fraction_of_day;
+            let lambda = (0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407)
+                .rem_euclid(TAU);
+            let eps = (23.4523 - 0.013 * t) * deg;
+            let declination = (lambda.sin() * eps.sin()).asin();
+            let right_ascension = (eps.cos() * lambda.sin()).atan2(lambda.cos());
+            let minutes = fraction_of_day * 1440.0;
+            let gmst_deg =
+                99.690_983_3 + 36_000.768_92 * t + 0.000_387_08 * t * t + 0.250_684_477 * minutes;
+            SolarAngles {
+                declination,
+                greenwich_hour_angle: wrap_pi(gmst_deg.rem_euclid(360.0) * deg - right_ascension),
+                day_of_year: days_into_year + 1.0,
+            }
+        }
+        SolarPositionModel::MetV2 => {
+            let n = jd_midnight + fraction_of_day - JD_J2000;
+            let l = (280.460 + 0.985_647_4 * n).rem_euclid(360.0);
+            let g = ((357.528 + 0.985_600_3 * n).rem_euclid(360.0)) * deg;
+            let lambda = (l + 1.915 * g.sin() + 0.020 * (2.0 * g).sin()) * deg;
+            let eps = (23.439 - 0.000_000_4 * n) * deg;
+            let declination = (eps.sin() * lambda.sin()).asin();
+            let alpha = (eps.cos() * lambda.sin()).atan2(lambda.cos());
+            let e = wrap_pi(l * deg - alpha);
+            let minutes = fraction_of_day * 1440.0;
+            SolarAngles {
+                declination,
+                greenwich_hour_angle: wrap_pi((minutes / 4.0 - 180.0) * deg + e),
+                day_of_year: days_into_year + 1.0,
+            }
+        }
+    }
+}
+
+/// Exospheric temperature (eqs. 19–25), K.
+fn exospheric_temperature(
+    f107: f64,
+    f107_avg: f64,
+    geomagnetic: GeomagneticIndex,
+    latitude: f64,
+    declination: f64,
+    hour_angle: f64,
+    day_of_year: f64,
+) -> f64 {
+    // Eq. 19: night-time minimum global exospheric temperature.
+    let tc = 383.0 + 3.32 * f107_avg + 1.8 * (f107 - f107_avg);
+    // Eq. 20: diurnal variation.
+    const R: f64 = 0.31;
+    const BETA: f64 = -0.645_771_8;
+    const P: f64 = 0.104_719_8;
+    const GAMMA: f64 = 0.750_491_6;
+    let theta = 0.5 * (latitude + declination).abs();
+    let eta = 0.5 * (latitude - declination).abs();
+    let tau = wrap_pi(hour_angle + BETA + P * (hour_angle + GAMMA).sin());
+    let pow25 = |x: f64| x * x * x.sqrt();
+    let s_theta = pow25(theta.sin());
+    let c_eta = pow25(eta.cos());
+    let c_tau = (0.5 * tau).cos().powi(3);
+    let tl = tc * (1.0 + R * (s_theta + c_tau * (c_eta - s_theta)));
+    // Eqs. 21, 22: geomagnetic activity.
+    let dtg = match geomagnetic {
+        GeomagneticIndex::Kp(kp) => 28.0 * kp + 0.03 * kp.exp(),
+        GeomagneticIndex::Ap(ap) => ap + 100.0 * (1.0 - (-0.08 * ap).exp()),
+    };
+    // Eqs. 23, 24: semiannual variation.
+    let year_frac = day_of_year / TROPICAL_YEAR_D;
+    let tau_s = year_frac
+        + 0.1145
+            * ((0.5 * (1.0 + (TAU * year_frac + 342.3_f64.to_radians()).sin())).powf(2.16) - 0.5);
+    let dts = 2.41
+        + f107_avg
+            * (0.349 + 0.206 * (TAU * tau_s + 226.5_f64.to_radians()).sin())
+            * (2.0 * TAU * tau_s + 247.6_f64.to_radians()).sin();
+    tl + dtg + dts
+}
+
+/// Temperature profile for one exospheric temperature (eqs. 11–18).
+#[derive(Debug, Clone, Copy)]
+struct Profile {
+    t_inf: f64,
+    tx: f64,
+    /// Tx − T90.
+    dt: f64,
+    /// 2 (T∞ − Tx) / π.
+    a: f64,
+    /// Gradient at the inflection point, K/km.
+    gx: f64,
+}
+
+impl Profile {
+    fn new(t_inf: f64) -> Self {
+        // Eq. 11 with Jacchia's signs (see the module documentation).
+        let tx = 444.3807 + 0.02385 * t_inf - 392.8292 * (-0.002_135_7 * t_inf).exp();
+        let dt = tx - T_90;
+        Self {
+            t_inf,
+            tx,
+            dt,
+            a: 2.0 * (t_inf - tx) / PI,
+            gx: 1.9 * dt / (Z_X - 90.0),
+        }
+    }
+
+    fn temperature(&self, z: f64) -> f64 {
+        let d = z - Z_X;
+        if d <= 0.0 {
+            // Eqs. 12, 14–17.
+            const K3: f64 = -1.7 / (35.0 * 35.0 * 35.0);
+            const K4: f64 = -0.8 / (35.0 * 35.0 * 35.0 * 35.0);
+            let d2 = d * d;
+            self.tx + self.gx * d + self.dt * (K3 * d2 * d + K4 * d2 * d2)
+        } else {
+            // Eq. 18.
+            let d25 = d * d * d.sqrt();
+            self.tx + self.a * (self.gx / self.a * d * (1.0 + 4.5e-6 * d25)).atan()
+        }
+    }
+}
+
+/// Mean molecular mass, 90–105 km (eq. 7), g/mol.
+fn mol_weight(z: f64) -> f64 {
+    let x = z - 100.0;
+    MOL_WT_COEFFS.iter().rev().fold(0.0, |acc, c| acc * x + c)
+}
+
+/// Model gravity (eq. 10), m/s²; `z` in km.
+fn gravity(z: f64) -> f64 {
+    let r = 1.0 + z / RE_KM;
+    G0 / (r * r)
+}
+
+/// Gauss–Legendre abscissae and weights on [−1, 1] (positive half; the rule is symmetric).
+const GL4: ([f64; 2], [f64; 2]) = (
+    [0.339_981_043_584_856_3, 0.861_136_311_594_052_6],
+    [0.652_145_154_862_546_4, 0.347_854_845_137_453_6],
+);
+const GL5: ([f64; 3], [f64; 3]) = (
+    [0.0, 0.538_469_310_105_683_1, 0.906_179_845_938_664],
+    [
+        0.568_888_888_888_888_9,
+        0.478_628_670_499_366_3,
+        0.236_926_885_056_189_1,
+    ],
+);
+const GL6: ([f64; 3], [f64; 3]) = (
+    [
+        0.238_619_186_083_196_9,
+        0.661_209_386_466_264_5,
+        0.932_469_514_203_151_9,
+    ],
+    [
+        0.467_913_934_572_691,
+        0.360_761_573_048_138_6,
+        0.171_324_492_379_170_3,
+    ],
+);
+
+/// ∫ f over [lo, hi] with an n-point Gauss–Legendre rule, n ∈ {4, 5, 6}.
+fn gauss<F: Fn(f64) -> f64>(n: usize, lo: f64, hi: f64, f: &F) -> f64 {
+    let c = 0.5 * (lo + hi);
+    let h = 0.5 * (hi - lo);
+    let sym = |xs: &[f64], ws: &[f64]| {
+        xs.iter()
+            .zip(ws)
+            .map(|(&x, &w)| {
+                if x == 0.0 {
+                    w * f(c)
+                } else {
+                    w * (f(c - h * x) + f(c + h * x))
+                }
+            })
+            .sum::<f64>()
+    };
+    let s = match n {
+        4 => sym(&GL4.0, &GL4.1),
+        5 => sym(&GL5.0, &GL5.1),
+        _ => sym(&GL6.0, &GL6.1),
+    };
+    s * h
+}
+
+/// MET integration cells (km) and Gauss orders.
+const CELL_EDGES: [f64; 9] = [
+    90.0, 105.0, 125.0, 160.0, 200.0, 300.0, 500.0, 1500.0, 2500.0,
+];
+const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
+
+/// ∫ g/T dz from `CELL_EDGES[first]` to `z` over the MET cells, (m/s²)·km/K.
+fn integrate_g_over_t(profile: &Profile, first: usize, z: f64) -> f64 {
+    let f = |x: f64| gravity(x) / profile.temperature(x);
+    let mut sum = 0.0;
+    for i in first..8 {
+        let lo = CELL_EDGES[i];
+        if lo >= z {
+            break;
+        }
+        sum += gauss(CELL_ORDER[i], lo, z.min(CELL_EDGES[i + 1]), &f);
+    }
+    sum
+}
+
+/// Densities, temperature and composition at altitude `z` km for exospheric temperature
+/// `t_inf`, then the seasonal-latitudinal variations.
+fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64) -> MetState {
+    let profile = Profile::new(t_inf);
+    let temperature = profile.temperature(z);
+
+    // Barometric equation (eq. 1) from 90 km to min(z, 105 km).
+    let z1 = z.min(Z_BARO);
+    let m1 = mol_weight(z1);
+    let t1 = profile.temperature(z1);
+    let baro = gauss(4, 90.0, z1, &|x: f64| {
+        mol_weight(x) * gravity(x) / profile.temperature(x)
+    });
+    let rho1 = RHO_90 * T_90 / M_90 * (m1 / t1) * (-baro / R_GAS).exp();
+
+    // Partition of the mixed atmosphere (eqs. 2–4); number densities in m⁻³.
+    let n_mean = rho1 * 1000.0 * AVOGADRO / m1;
+    let n_nominal = rho1 * 1000.0 * AVOGADRO / M_SEA_LEVEL;
+    let mut n = [0.0; N_SPECIES];
+    n[I_N2] = Q_N2 * n_nominal;
+    n[I_O2] = n_mean * (m1 / M_SEA_LEVEL * (1.0 + Q_O2) - 1.0);
+    n[I_O] = 2.0 * n_mean * (1.0 - m1 / M_SEA_LEVEL);
+    n[I_AR] = Q_AR * n_nominal;
+    n[I_HE] = Q_HE * n_nominal;
+    n[I_H] = 0.0;
+
+    let mut density = rho1;
+    let mut mean_mol = m1;
+    if z > Z_BARO {
+        // Diffusion equation (eq. 5) from 105 km.
+        let i1 = integrate_g_over_t(&profile, 1, z) / R_GAS;
+        let ratio = t1 / temperature;
+        for k in [I_N2, I_O2, I_O, I_AR, I_HE] {
+            n[k] *= ratio * (-SPECIES_MASS[k] * i1).exp();
+        }
+        n[I_HE] *= ratio.powf(ALPHA_HE);
+        // Hydrogen in diffusive equilibrium above 500 km (eq. 6). Jacchia's and the
+        // reference's boundary value uses the temperature at 500 km (the report's text says
+        // T∞; at 500 km the two differ by < 0.1 %).
+        if z > 500.0 {
+            let t500 = profile.temperature(500.0);
+            let lt = t500.log10();
+            let n500 = 10f64.powf(73.13 - 39.40 * lt + 5.5 * lt * lt + 6.0);
+            let i500 = integrate_g_over_t(&profile, 6, z) / R_GAS;
+            n[I_H] = n500 * (t500 / temperature) * (-SPECIES_MASS[I_H] * i500).exp();
+        }
+    }
+    for v in n.iter_mut() {
+        *v = v.max(MIN_NUMBER_DENSITY);
+    }
+    if z > Z_BARO {
+        let mass: f64 = n.iter().zip(SPECIES_MASS).map(|(a, m)| a * m).sum();
+        let count: f64 = n.iter().sum();
+        mean_mol = mass / count;
+        density = mass / (1000.0 * AVOGADRO);
+    }
+
+    // Seasonal-latitudinal variations (§3.2.5, 3.3). The mean molecular weight is left as
+    // computed above, as the reference does.
+    let year_frac = day_of_year / TROPICAL_YEAR_D;
+    if z <= 170.0 {
+        // Lower thermosphere, eqs. 26–28: total density only.
+        let dz = z - 90.0;
+        let s = 0.014 * dz * (-0.0013 * dz * dz).exp();
+        let p = (TAU * year_frac + TAU * 100.0 / TROPICAL_YEAR_D).sin();
+        let sl = latitude.sin();
+        density *= 10f64.powf(s * p * sl * sl * latitude.signum());
+    } else if z > 440.0 {
+        // Helium, eq. 29, faired (eqs. 30, 31, on the logarithms) between 440 and 500 km.
+        let a = 0.65 * (declination / OBLIQUITY_HE).abs();
+        let b = 0.5 * latitude * declination.signum();
+        let d_log_he = a * ((FRAC_PI_4 - b).sin().powi(3) - FRAC_PI_4.sin().powi(3));
+        let he_before = n[I_HE];
+        let rho_before = density;
+        let he_after = he_before * 10f64.powf(d_log_he);
+        let rho_after =
+            rho_before + (he_after - he_before) * SPECIES_MASS[I_HE] / (1000.0 * AVOGADRO);
+        if z >= 500.0 {
+            n[I_HE] = he_after;
+            density = rho_after;
+        } else {
+            let c = (FRAC_PI_2 * (z - 440.0) / 60.0).cos().powi(2);
+            n[I_HE] = he_after * (he_before / he_after).powf(c);
+            density = rho_after * (rho_before / rho_after).powf(c);
+        }
+    }
+
+    let pressure = density * R_GAS * 1000.0 * temperature / mean_mol;
+    MetState {
+        exospheric_temperature: profile.t_inf,
+        temperature,
+        number_density: SpeciesDensities {
+            n2: n[I_N2],
+            o2: n[I_O2],
+            o: n[I_O],
+            ar: n[I_AR],
+            he: n[I_HE],
+            h: n[I_H],
+        },
+        mean_molecular_weight: mean_mol,
+        density,
+        pressure,
+        altitude_m: z * 1000.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::time::CalendarDate;
+
+    /// The report's sample input (§4.3): 1969-01-20 19:11 UTC, 45° N, 120° W, 350 km,
+    /// F10.7 136, mean 155, ap 9.
+    fn sample(model: SolarPositionModel) -> MetState {
+        let t = CalendarDate {
+            year: 1969,
+            month: 1,
+            day: 20,
+            hour: 19,
+            minute: 11,
+            second: 0.0,
+        }
+        .seconds_since_j2000();
+        let met = MetModel {
+            f107: 136.0,
+            f107_avg: 155.0,
+            geomagnetic: GeomagneticIndex::Ap(9.0),
+            solar_position: model,
+        };
+        met.evaluate(t, 45f64.to_radians(), (-120f64).to_radians(), 350e3)
+            .unwrap()
+    }
+
+    /// `value` printed with the report's number of significant digits equals `published`.
+    fn assert_digits(name: &str, value: f64, published: f64, digits: i32) {
+        let scale = 10f64.powi(published.abs().log10().floor() as i32 - (digits - 1));
+        let err = (value - published).abs() / scale;
+        assert!(
+            err <= 0.5,
+            "{name}: {value:.7e} vs published {published:.4e} ({err:.2} units of the last digit)"
+        );
+    }
+
+    #[test]
+    fn report_sample_calculation() {
+        let s = sample(SolarPositionModel::MetV2);
+        let th = s.thermodynamics();
+        println!("{s:#?}\n{th:#?}");
+        // Temperatures. T∞ agrees to 1e-4 K. T is 1019.8499 against the printed 1019.849: the
+        // program works in REAL*4 (ulp of L ≈ 1e4° is 1e-3°, worth ~5e-4 K of T∞ here), and
+        // T follows T∞ with slope 0.99, so T inherits the ±0.0005 K rounding of the printed T∞
+        // on top of its own ±0.0005 K: ≤ 1e-3 K is the published information.
+        assert!(
+            (s.exospheric_temperature - 1031.207).abs() <= 5e-4,
+            "T∞ {}",
+            s.exospheric_temperature
+        );
+        assert!(
+            (s.temperature - 1019.849).abs() <= 1e-3,
+            "T {}",
+            s.temperature
+        );
+        // Everything else to the printed digits.
+        let n = &s.number_density;
+        assert_digits("N2", n.n2, 0.3289e14, 4);
+        assert_digits("O2", n.o2, 0.1660e13, 4);
+        assert_digits("O", n.o, 0.2811e15, 4);
+        assert_digits("Ar", n.ar, 0.5398e10, 4);
+        assert_digits("He", n.he, 0.5449e13, 4);
+        assert_digits("H", n.h, 0.1000e7, 4);
+        assert_digits("mean molecular weight", s.mean_molecular_weight, 17.110, 5);
+        assert_digits("density", s.density, 0.9123e-11, 4);
+        assert!((s.density.log10() - -11.040).abs() <= 5e-4);
+        assert_digits("pressure", s.pressure, 0.4521e-5, 4);
+        assert_digits("gravity", th.gravity, 8.80982, 6);
+        assert_digits("gamma", th.gamma, 1.64095, 6);
+        assert_digits("scale height", th.scale_height, 56254.6, 6);
+        assert_digits("cp", th.cp, 1244.11, 6);
+        assert_digits("cv", th.cv, 758.168, 6);
+    }
+
+    #[test]
+    fn reference_solar_routine_is_close_to_report_routine() {
+        // Same sample with the reference simulation's (older) solar-position routine: the Sun
+        // differs by 0.004° in declination and 0.02° in hour angle, T∞ by 0.024 K.
+        let a = sample(SolarPositionModel::MetV2);
+        let b = sample(SolarPositionModel::Reference);
+        assert!((a.exospheric_temperature - b.exospheric_temperature).abs() < 0.05);
+        assert!(((a.density - b.density) / a.density).abs() < 2e-4);
+        let t = CalendarDate {
+            year: 1969,
+            month: 1,
+            day: 20,
+            hour: 19,
+            minute: 11,
+            second: 0.0,
+        }
+        .seconds_since_j2000();
+        let (sa, sb) = (
+            solar_angles(t, SolarPositionModel::MetV2),
+            solar_angles(t, SolarPositionModel::Reference),
+        );
+        assert!((sa.declination - sb.declination).abs().to_degrees() < 0.01);
+        assert!(
+            wrap_pi(sa.greenwich_hour_angle - sb.greenwich_hour_angle)
+                .abs()
+                .to_degrees()
+                < 0.05
+        );
+        assert_eq!(sa.day_of_year, 20.0);
+        assert_eq!(sb.day_of_year, 20.0);
+    }
+
+    #[test]
+    fn solar_angles_sanity() {
+        // 2007-11-20 0h UTC (NESC epoch): declination −19.6° (almanac), day 324; the Sun is near
+        // the anti-meridian of Greenwich, shifted by the equation of time (+14 min ≈ +3.5°).
+        let t = CalendarDate {
+            year: 2007,
+            month: 11,
+            day: 20,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        }
+        .seconds_since_j2000();
+        for m in [SolarPositionModel::Reference, SolarPositionModel::MetV2] {
+            let s = solar_angles(t, m);
+            assert!(
+                (s.declination.to_degrees() + 19.6).abs() < 0.1,
+                "{m:?} {s:?}"
+            );
+            assert_eq!(s.day_of_year, 324.0);
+            let gha = s.greenwich_hour_angle.to_degrees();
+            assert!((gha.abs() - (180.0 - 3.5)).abs() < 0.5, "{m:?} {gha}");
+        }
+        // Day count at a leap year's end and the following 1 January.
+        let dec31 = CalendarDate {
+            year: 2008,
+            month: 12,
+            day: 31,
+            hour: 23,
+            minute: 59,
+            second: 59.0,
+        };
+        assert_eq!(
+            solar_angles(dec31.seconds_since_j2000(), SolarPositionModel::Reference).day_of_year,
+            366.0
+        );
+        let jan1 = CalendarDate {
+            year: 2009,
+            month: 1,
+            day: 1,
+            hour: 0,
+            minute: 0,
+            second: 0.0,
+        };
+        assert_eq!(
+            solar_angles(jan1.seconds_since_j2000(), SolarPositionModel::Reference).day_of_year,
+            1.0
+        );
+    }
+
+    #[test]
+    fn gauss_rules_are_exact_for_polynomials() {
+        for (n, deg) in [(4usize, 7i32), (5, 9), (6, 11)] {
+            let f = |x: f64| x.powi(deg) + x.powi(deg - 1);
+            let exact =
+                (3f64.powi(deg + 1) - 1.0) / (deg + 1) as f64 + (3f64.powi(deg) - 1.0) / deg as f64;
+            let got = gauss(n, 1.0, 3.0, &f);
+            assert!(
+                ((got - exact) / exact).abs() < 1e-14,
+                "n={n}: {got} vs {exact}"
+            );
+        }
+    }
+
+    #[test]
+    fn temperature_profile_boundaries() {
+        let p = Profile::new(1000.0);
+        assert!((p.temperature(90.0) - T_90).abs() < 1e-10);
+        // Zero gradient at 90 km, continuous value and slope at 125 km, asymptote T∞.
+        let h = 1e-4;
+        assert!(((p.temperature(90.0 + h) - p.temperature(90.0)) / h).abs() < 1e-2);
+        let below = (p.temperature(125.0) - p.temperature(125.0 - h)) / h;
+        let above = (p.temperature(125.0 + h) - p.temperature(125.0)) / h;
+        assert!((below - above).abs() < 1e-3 && (below - p.gx).abs() < 1e-3);
+        assert!((p.temperature(2500.0) - 1000.0).abs() < 0.1);
+        // The mean molecular weight at 105 km is the value the diffusion region starts from.
+        assert!((mol_weight(105.0) - 27.725_942_781_25).abs() < 1e-9);
+        assert!((mol_weight(90.0) - 28.82).abs() < 0.3);
+    }
+
+    #[test]
+    fn density_is_continuous_and_decreasing() {
+        let met = MetModel::new(128.8, 128.8, 15.7);
+        let t = CalendarDate {
+            year: 2007,
+            month: 11,
+            day: 20,
+            hour: 6,
+            minute: 0,
+            second: 0.0,
+        }
+        .seconds_since_j2000();
+        let (lat, lon) = (0.6, -1.2);
+        let mut prev = f64::INFINITY;
+        let mut z = 90.0;
+        while z <= 2500.0 {
+            let s = met.evaluate(t, lat, lon, z * 1e3).unwrap();
+            assert!(s.density > 0.0 && s.density < prev, "z={z}");
+            prev = s.density;
+            z += 0.5;
+        }
+        // Across the region boundaries the density is continuous (relative jump over ±1 mm
+        // below 1e-6), except for jumps that belong to the model: at 105 km the partition of
+        // eqs. 2–4 with the species' own masses conserves mass only to ~4e-6; at 170 km the
+        // lower-thermosphere variation (eq. 26) stops, a step of at most S(170 km)·ln 10; at
+        // 500 km hydrogen appears (~1.5e-4 of the density).
+        let s170 = 0.014 * 80.0 * (-0.0013f64 * 80.0 * 80.0).exp() * std::f64::consts::LN_10;
+        // At 500 km hydrogen starts (eq. 6) with its boundary density, below it is "negligible".
+        let above = met.evaluate(t, lat, lon, 500e3 + 1e-3).unwrap();
+        let h500 = above.number_density.h * SPECIES_MASS[I_H] / (1000.0 * AVOGADRO) / above.density;
+        for (zb, tol) in [
+            (105.0, 1e-5),
+            (125.0, 1e-6),
+            (160.0, 1e-6),
+            (170.0, s170 + 1e-6),
+            (200.0, 1e-6),
+            (300.0, 1e-6),
+            (440.0, 1e-6),
+            (500.0, h500 + 1e-6),
+            (1500.0, 1e-6),
+        ] {
+            let lo = met.evaluate(t, lat, lon, zb * 1e3 - 1e-3).unwrap().density;
+            let hi = met.evaluate(t, lat, lon, zb * 1e3 + 1e-3).unwrap().density;
+            let jump = ((hi - lo) / lo).abs();
+            assert!(jump < tol, "jump {jump:e} at {zb} km");
+        }
+    }
+
+    #[test]
+    fn altitude_range_is_enforced() {
+        let met = MetModel::new(128.8, 128.8, 15.7);
+        for z in [89_999.0, 2_500_001.0, -1.0] {
+            assert!(matches!(
+                met.evaluate(0.0, 0.0, 0.0, z),
+                Err(AtmosphereError::AltitudeOutOfRange { .. })
+            ));
+        }
+        assert!(matches!(
+            met.evaluate(0.0, 0.0, 0.0, f64::NAN),
+            Err(AtmosphereError::NonFiniteInput)
+        ));
+        assert!(met.evaluate(0.0, 0.0, 0.0, 90_000.0).is_ok());
+        assert!(met.evaluate(0.0, 0.0, 0.0, 2_500_000.0).is_ok());
+    }
+
+    #[test]
+    fn kp_and_ap_indices() {
+        // ap 9 and Kp 2 are near-equivalent levels (ΔTg 59.3 K vs 56.2 K).
+        let t = 2.5e8;
+        let a = MetModel {
+            geomagnetic: GeomagneticIndex::Ap(9.0),
+            ..MetModel::new(150.0, 150.0, 0.0)
+        };
+        let k = MetModel {
+            geomagnetic: GeomagneticIndex::Kp(2.0),
+            ..a
+        };
+        let (sa, sk) = (
+            a.evaluate(t, 0.3, 0.1, 400e3).unwrap(),
+            k.evaluate(t, 0.3, 0.1, 400e3).unwrap(),
+        );
+        let dtg_ap = 9.0 + 100.0 * (1.0 - (-0.72f64).exp());
+        let dtg_kp = 56.0 + 0.03 * 2f64.exp();
+        assert!(
+            (sa.exospheric_temperature - sk.exospheric_temperature - (dtg_ap - dtg_kp)).abs()
+                < 1e-9
+        );
+    }
+
+    #[test]
+    fn evaluation_cost() {
+        let met = MetModel::new(128.8, 128.8, 15.7);
+        let n = 200_000;
+        let start = std::time::Instant::now();
+        let mut acc = 0.0;
+        for i in 0..n {
+            let z = 200e3 + (i % 1000) as f64 * 600.0;
+            acc += met
+                .evaluate(2.5e8 + i as f64 * 0.03125, 0.5, 1.0, z)
+                .unwrap()
+                .density;
+        }
+        let per_call = start.elapsed().as_secs_f64() / n as f64;
+        println!(
+            "MET evaluation: {:.2} µs per call ({acc:e})",
+            per_call * 1e6
+        );
+        // Generous bound (shared, possibly loaded machine); the measured cost is printed.
+        assert!(per_call < 50e-6);
+    }
+}
