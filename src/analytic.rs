@@ -79,7 +79,7 @@ mod tests {
     #[test]
     fn kepler_matches_circular_motion() {
         let mu = 3.986004415e14;
-        let a = 7.0e6;
+        let a: f64 = 7.0e6;
         let w = (mu / a.powi(3)).sqrt();
         let r0 = Vec3::new(a, 0.0, 0.0);
         let v0 = Vec3::new(0.0, a * w, 0.0);

@@ -175,9 +175,16 @@ mod tests {
 
     #[test]
     fn euler_round_trip_all_sequences() {
+        // Middle angles within (−π/2, π/2): the angles themselves come back.
         let e = EulerAngles {
             roll: 0.3,
             pitch: -0.7,
+            yaw: 1.2,
+        };
+        // Any angles: the same rotation comes back (the triple may be the equivalent one).
+        let big = EulerAngles {
+            roll: 2.9,
+            pitch: -2.2,
             yaw: 2.5,
         };
         for seq in ALL {
@@ -190,6 +197,9 @@ mod tests {
                 "{}: {back:?}",
                 seq.name()
             );
+            let m = euler_to_transform(seq, &big);
+            let m2 = euler_to_transform(seq, &transform_to_euler(seq, &m));
+            assert!((m - m2).abs().max() < 1e-14, "{}", seq.name());
         }
     }
 

@@ -52,6 +52,10 @@ impl BulirschStoer {
         }
     }
 
+    /// Modified midpoint rule over `big_h` with `n` sub-steps, returning the *increment*
+    /// z_n − y. Working with increments (small numbers) instead of states keeps the rounding
+    /// of every sub-step and of the extrapolation far below one ulp of the state; the state
+    /// itself is rounded once per macro-step.
     fn midpoint<F: FnMut(f64, &StateVec) -> StateVec>(
         &mut self,
         f: &mut F,
@@ -62,16 +66,16 @@ impl BulirschStoer {
         n: usize,
     ) -> StateVec {
         let h = big_h / n as f64;
-        let mut z0 = *y;
-        let mut z1 = y + f0 * h;
+        let mut d0 = StateVec::zeros();
+        let mut d1 = f0 * h;
         for m in 1..n {
-            let z2 = z0 + f(t + m as f64 * h, &z1) * (2.0 * h);
-            z0 = z1;
-            z1 = z2;
+            let d2 = d0 + f(t + m as f64 * h, &(y + d1)) * (2.0 * h);
+            d0 = d1;
+            d1 = d2;
         }
-        let fend = f(t + big_h, &z1);
+        let fend = f(t + big_h, &(y + d1));
         self.evaluations += n as u64;
-        (z0 + z1 + fend * h) * 0.5
+        (d0 + d1 + fend * h) * 0.5
     }
 
     /// Attempts macro-steps from (t, y) until one of size ≤ `h_try` (and not past `t_end`) is
@@ -100,10 +104,10 @@ impl BulirschStoer {
                     row[k] = row[k - 1] + (row[k - 1] - table[k - 1]) / ratio;
                 }
                 if j >= 2 {
-                    let err = self.scaled_error(y, &row[j], &row[j - 1]);
+                    let err = self.scaled_error(y, &(y + row[j]), &(y + row[j - 1]));
                     last_err = err;
                     if err <= 1.0 {
-                        accepted = Some((row[j], err, j));
+                        accepted = Some((y + row[j], err, j));
                         break;
                     }
                 }

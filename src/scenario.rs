@@ -114,7 +114,8 @@ impl IntegratorKind {
 #[serde(deny_unknown_fields, default)]
 pub struct IntegratorSpec {
     pub kind: IntegratorKind,
-    /// Fixed step (RK4) or maximum step (adaptive), seconds.
+    /// Fixed step of RK4, seconds. (The adaptive method chooses its own steps, at most one
+    /// output interval.)
     pub step_s: f64,
     /// Adaptive only: relative and absolute tolerances on the state.
     pub rel_tol: f64,
@@ -127,7 +128,7 @@ impl Default for IntegratorSpec {
             kind: IntegratorKind::Rk4,
             step_s: 0.03125,
             rel_tol: 1e-13,
-            abs_tol: 1e-9,
+            abs_tol: 1e-12,
         }
     }
 }

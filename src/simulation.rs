@@ -172,7 +172,7 @@ impl Simulation {
                 BulirschStoer::new(
                     sc.integrator.rel_tol,
                     sc.integrator.abs_tol,
-                    sc.integrator.step_s.max(1.0),
+                    sc.run.output_interval_s,
                 ),
                 10.0,
             )),
@@ -365,18 +365,27 @@ impl Simulation {
             t: self.t,
             step_index: self.step_index,
             h_next: self.adaptive.as_ref().map(|a| a.1),
-            inputs: [self.inputs.force_body_n, self.inputs.torque_body_nm, self.inputs.force_j2000_n]
-                .iter()
-                .flat_map(|v| v.iter().copied())
-                .collect(),
+            inputs: [
+                self.inputs.force_body_n,
+                self.inputs.torque_body_nm,
+                self.inputs.force_j2000_n,
+            ]
+            .iter()
+            .flat_map(|v| v.iter().copied())
+            .collect(),
         }
     }
 
     /// Restores a [`Snapshot`] taken from a simulation of the same scenario.
     pub fn restore(&mut self, snap: &Snapshot) -> Result<(), SimError> {
-        let bad = |m: &str| SimError::Data { scenario: self.scenario.name.clone(), message: m.to_string() };
+        let bad = |m: &str| SimError::Data {
+            scenario: self.scenario.name.clone(),
+            message: m.to_string(),
+        };
         if snap.state.len() != STATE_LEN || snap.inputs.len() != 9 {
-            return Err(bad("snapshot has the wrong number of state or input values"));
+            return Err(bad(
+                "snapshot has the wrong number of state or input values",
+            ));
         }
         if snap.h_next.is_some() != self.adaptive.is_some() {
             return Err(bad("snapshot was taken with a different integrator"));
