@@ -1,4 +1,98 @@
+//! `cargo run --release -p fmu-build [-- --update-model-description] [--model-description-only]`
+//!
+//! Builds the `sixdof` cdylib (`cargo build --release --lib -p sixdof`) and writes
+//! `target/fmu/SixDof.fmu`. The model description packaged is generated from the variable
+//! table (`sixdof::variables`); the checked-in copy `modelDescription/modelDescription.xml`
+//! is compared with it (a warning here, a test failure in `cargo test`) and rewritten with
+//! `--update-model-description`. `--model-description-only` skips the build and the FMU.
+
+use anyhow::{bail, Context, Result};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn workspace_root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("fmu-build is a workspace member")
+        .to_path_buf()
+}
+
 fn main() {
-    eprintln!("fmu-build: not yet implemented (issue 3)");
-    std::process::exit(1);
+    if let Err(e) = run() {
+        let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
+        eprintln!("fmu-build: error: {}", msg.join(": "));
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut update = false;
+    let mut md_only = false;
+    for a in &args {
+        match a.as_str() {
+            "--update-model-description" => update = true,
+            "--model-description-only" => {
+                md_only = true;
+                update = true;
+            }
+            "-h" | "--help" => {
+                println!(
+                    "usage: fmu-build [--update-model-description] [--model-description-only]"
+                );
+                return Ok(());
+            }
+            _ => bail!("unknown argument '{a}' (see --help)"),
+        }
+    }
+    let root = workspace_root();
+    let xml = sixdof::variables::model_description_xml();
+    let checked_in = root.join("modelDescription/modelDescription.xml");
+    let current = std::fs::read_to_string(&checked_in).unwrap_or_default();
+    if current != xml {
+        if update {
+            std::fs::create_dir_all(checked_in.parent().unwrap())?;
+            std::fs::write(&checked_in, &xml)
+                .with_context(|| format!("cannot write {}", checked_in.display()))?;
+            eprintln!("fmu-build: updated {}", checked_in.display());
+        } else {
+            eprintln!(
+                "fmu-build: warning: {} differs from the generated model description; rerun with --update-model-description",
+                checked_in.display()
+            );
+        }
+    }
+    if md_only {
+        return Ok(());
+    }
+
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let status = Command::new(&cargo)
+        .current_dir(&root)
+        .args(["build", "--release", "--lib", "-p", "sixdof"])
+        .status()
+        .context("cannot run cargo")?;
+    if !status.success() {
+        bail!("cargo build --release --lib -p sixdof failed ({status})");
+    }
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let lib = target.join("release").join(format!(
+        "{}sixdof{}",
+        std::env::consts::DLL_PREFIX,
+        std::env::consts::DLL_SUFFIX
+    ));
+    let out = target.join("fmu").join("SixDof.fmu");
+    fmu_build::package(
+        &fmu_build::PackageInputs {
+            shared_library: lib,
+            data_dir: root.join("data"),
+            cases_dir: root.join("cases"),
+            model_description: xml,
+        },
+        &out,
+    )?;
+    println!("{}", out.display());
+    Ok(())
 }

@@ -1,0 +1,91 @@
+// Packaging of SixDof.fmu. Kept free of crate-local paths so the integration tests can
+// `#[path]`-include it (they need only `anyhow`, `zip` and `sixdof`).
+
+use anyhow::{bail, Context, Result};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// The FMU's platform folder for this build.
+pub fn platform_folder() -> &'static str {
+    match (std::env::consts::OS, std::env::consts::ARCH) {
+        ("linux", "x86_64") | ("linux", "aarch64") => "linux64",
+        ("linux", "x86") => "linux32",
+        ("macos", _) => "darwin64",
+        ("windows", "x86_64") => "win64",
+        _ => "unknown",
+    }
+}
+
+/// What goes into the FMU.
+pub struct PackageInputs {
+    /// The cdylib (`libsixdof.so`).
+    pub shared_library: PathBuf,
+    /// `data/`: every regular file is copied to `resources/`.
+    pub data_dir: PathBuf,
+    /// `cases/`: every `*.toml` is copied to `resources/cases/`.
+    pub cases_dir: PathBuf,
+    /// The `modelDescription.xml` text.
+    pub model_description: String,
+}
+
+fn sorted_files(dir: &Path, ext: Option<&str>) -> Result<Vec<PathBuf>> {
+    let mut v = Vec::new();
+    for e in std::fs::read_dir(dir).with_context(|| format!("cannot list {}", dir.display()))? {
+        let p = e?.path();
+        if p.is_file() && ext.is_none_or(|x| p.extension().is_some_and(|e| e == x)) {
+            v.push(p);
+        }
+    }
+    v.sort();
+    Ok(v)
+}
+
+/// Writes the FMU to `out` (atomically: a temporary file renamed into place, so a concurrent
+/// reader never sees half an archive). Entries have a fixed timestamp, so the archive depends
+/// only on its contents.
+pub fn package(inputs: &PackageInputs, out: &Path) -> Result<()> {
+    let lib = std::fs::read(&inputs.shared_library)
+        .with_context(|| format!("cannot read {}", inputs.shared_library.display()))?;
+    if !inputs.model_description.contains("fmiModelDescription") {
+        bail!("the model description text is not an FMI model description");
+    }
+    if let Some(dir) = out.parent() {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    }
+    let tmp = out.with_extension(format!("fmu.tmp{}", std::process::id()));
+    {
+        let file = std::fs::File::create(&tmp)
+            .with_context(|| format!("cannot write {}", tmp.display()))?;
+        let mut zip = zip::ZipWriter::new(std::io::BufWriter::new(file));
+        let opts = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated)
+            .last_modified_time(zip::DateTime::default())
+            .unix_permissions(0o644);
+        let mut add = |name: &str, bytes: &[u8]| -> Result<()> {
+            zip.start_file(name, opts)?;
+            zip.write_all(bytes)?;
+            Ok(())
+        };
+        add("modelDescription.xml", inputs.model_description.as_bytes())?;
+        add(
+            &format!(
+                "binaries/{}/{}.so",
+                platform_folder(),
+                sixdof::variables::MODEL_IDENTIFIER
+            ),
+            &lib,
+        )?;
+        for p in sorted_files(&inputs.data_dir, None)? {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            add(&format!("resources/{name}"), &std::fs::read(&p)?)?;
+        }
+        for p in sorted_files(&inputs.cases_dir, Some("toml"))? {
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            add(&format!("resources/cases/{name}"), &std::fs::read(&p)?)?;
+        }
+        zip.finish()?.flush()?;
+    }
+    std::fs::rename(&tmp, out)
+        .with_context(|| format!("cannot move {} to {}", tmp.display(), out.display()))?;
+    Ok(())
+}

@@ -1,0 +1,352 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{a747d26b-1718-a0b2-0091-52bd3767cc2b}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="1">
+      <BaseUnit/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+    </Unit>
+    <Unit name="m/s">
+      <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m/s2">
+      <BaseUnit m="1" s="-2"/>
+    </Unit>
+    <Unit name="kg">
+      <BaseUnit kg="1"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="kg.m2">
+      <BaseUnit kg="1" m="2"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N.m">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="K">
+      <BaseUnit K="1"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+    </Unit>
+    <Unit name="rad/s">
+      <BaseUnit s="-1" rad="1"/>
+    </Unit>
+    <Unit name="deg">
+      <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
+  </UnitDefinitions>
+  <LogCategories>
+    <Category name="logStatusError" description="Calls that return fmi2Error, with the reason"/>
+    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
+    <Category name="logStatusDiscard" description="Calls that return fmi2Discard"/>
+    <Category name="logAll" description="Everything, including a trace of the calls"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0" stopTime="28800" stepSize="60"/>
+  <ModelVariables>
+    <ScalarVariable name="case" valueReference="1" description="Embedded NESC case id (e.g. 2, 3B, 9D); ignored when scenarioFile is set" causality="parameter" variability="fixed" initial="exact">
+      <String start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="scenarioFile" valueReference="2" description="Path of a scenario TOML file; overrides case when non-empty" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="initialPositionEi_m_X" valueReference="10" description="Initial CoM position, J2000, X (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-4292653.41"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialPositionEi_m_Y" valueReference="11" description="Initial CoM position, J2000, Y (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="955168.47"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialPositionEi_m_Z" valueReference="12" description="Initial CoM position, J2000, Z (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="5139356.57"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialVelocityEi_m_s_X" valueReference="13" description="Initial CoM velocity, J2000, X (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="109.649663"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialVelocityEi_m_s_Y" valueReference="14" description="Initial CoM velocity, J2000, Y (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="-7527.72649"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialVelocityEi_m_s_Z" valueReference="15" description="Initial CoM velocity, J2000, Z (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m/s" start="1484.521489"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialEulerLvlh_deg_Roll" valueReference="16" description="Initial roll relative to LVLH (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialEulerLvlh_deg_Pitch" valueReference="17" description="Initial pitch relative to LVLH (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" start="-11.6"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialEulerLvlh_deg_Yaw" valueReference="18" description="Initial yaw relative to LVLH (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mass_kg" valueReference="20" description="Vehicle mass (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg" start="400000"/>
+    </ScalarVariable>
+    <ScalarVariable name="cmStructural_m_X" valueReference="21" description="Centre of mass in the structural frame, X (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-3"/>
+    </ScalarVariable>
+    <ScalarVariable name="cmStructural_m_Y" valueReference="22" description="Centre of mass in the structural frame, Y (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="-1.5"/>
+    </ScalarVariable>
+    <ScalarVariable name="cmStructural_m_Z" valueReference="23" description="Centre of mass in the structural frame, Z (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="4"/>
+    </ScalarVariable>
+    <ScalarVariable name="inertia_kg_m2_XX" valueReference="24" description="Inertia about the CoM, structural axes, XX (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="102000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="inertia_kg_m2_YY" valueReference="25" description="Inertia about the CoM, structural axes, YY (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="91000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="inertia_kg_m2_ZZ" valueReference="26" description="Inertia about the CoM, structural axes, ZZ (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="164000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="inertia_kg_m2_XY" valueReference="27" description="Inertia about the CoM, structural axes, XY = YX (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="-6960000"/>
+    </ScalarVariable>
+    <ScalarVariable name="inertia_kg_m2_XZ" valueReference="28" description="Inertia about the CoM, structural axes, XZ = ZX (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="-5480000"/>
+    </ScalarVariable>
+    <ScalarVariable name="inertia_kg_m2_YZ" valueReference="29" description="Inertia about the CoM, structural axes, YZ = ZY (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg.m2" start="590000"/>
+    </ScalarVariable>
+    <ScalarVariable name="integrationStep_s" valueReference="30" description="Integration step (RK4) or maximum step (adaptive); doStep sizes must be multiples of it (RK4) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.03125"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravityDegree" valueReference="40" description="Spherical-harmonic degree of the Earth's gravity field; 0 = point mass (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravityOrder" valueReference="41" description="Spherical-harmonic order of the Earth's gravity field (&lt;= degree) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravityGradientTorque" valueReference="50" description="Gravity-gradient torque on the vehicle (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="sunGravity" valueReference="51" description="Third-body gravity of the Sun (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="moonGravity" valueReference="52" description="Third-body gravity of the Moon (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="drag" valueReference="53" description="Aerodynamic drag (needs the scenario's atmosphere) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="false"/>
+    </ScalarVariable>
+    <ScalarVariable name="internalLoads" valueReference="59" description="Apply the scenario's scheduled loads internally; false drops them so a master applies them through the inputs" causality="parameter" variability="fixed" initial="exact">
+      <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="forceBody_N_X" valueReference="100" description="External force through the CoM, body X" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="forceBody_N_Y" valueReference="101" description="External force through the CoM, body Y" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="forceBody_N_Z" valueReference="102" description="External force through the CoM, body Z" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="torqueBody_Nm_X" valueReference="103" description="External torque about the CoM, body X" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="torqueBody_Nm_Y" valueReference="104" description="External torque about the CoM, body Y" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="torqueBody_Nm_Z" valueReference="105" description="External torque about the CoM, body Z" causality="input" variability="continuous">
+      <Real unit="N.m" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="forceEi_N_X" valueReference="106" description="External force through the CoM, J2000 X" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="forceEi_N_Y" valueReference="107" description="External force through the CoM, J2000 Y" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="forceEi_N_Z" valueReference="108" description="External force through the CoM, J2000 Z" causality="input" variability="continuous">
+      <Real unit="N" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiPosition_m_X" valueReference="1001" description="CoM position, J2000, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiPosition_m_Y" valueReference="1002" description="CoM position, J2000, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiPosition_m_Z" valueReference="1003" description="CoM position, J2000, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiVelocity_m_s_X" valueReference="1004" description="CoM velocity, J2000, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiVelocity_m_s_Y" valueReference="1005" description="CoM velocity, J2000, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiVelocity_m_s_Z" valueReference="1006" description="CoM velocity, J2000, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiAccel_m_s2_X" valueReference="1007" description="Total CoM acceleration, J2000, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiAccel_m_s2_Y" valueReference="1008" description="Total CoM acceleration, J2000, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiAccel_m_s2_Z" valueReference="1009" description="Total CoM acceleration, J2000, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiGravitation_m_s2_X" valueReference="1010" description="Gravitational acceleration, J2000, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiGravitation_m_s2_Y" valueReference="1011" description="Gravitational acceleration, J2000, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="eiGravitation_m_s2_Z" valueReference="1012" description="Gravitational acceleration, J2000, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="gePosition_m_X" valueReference="1013" description="CoM position, Earth-fixed, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="gePosition_m_Y" valueReference="1014" description="CoM position, Earth-fixed, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="gePosition_m_Z" valueReference="1015" description="CoM position, Earth-fixed, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="semiMajorAxis_m" valueReference="1016" description="Osculating semi-major axis (vis-viva, point-mass mu)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="gast_rad" valueReference="1017" description="Greenwich apparent sidereal angle" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="latitude_rad" valueReference="1018" description="Geodetic latitude (WGS-84)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="longitude_rad" valueReference="1019" description="Longitude, east positive" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="altitudeMsl_m" valueReference="1020" description="Geodetic altitude above the WGS-84 ellipsoid" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="airDensity_kg_m3" valueReference="1021" description="Atmospheric density at the CoM" causality="output" variability="continuous" initial="calculated">
+      <Real unit="kg/m3"/>
+    </ScalarVariable>
+    <ScalarVariable name="ambientTemperature_dgK" valueReference="1022" description="Atmospheric temperature at the CoM" causality="output" variability="continuous" initial="calculated">
+      <Real unit="K"/>
+    </ScalarVariable>
+    <ScalarVariable name="eulerAngle_rad_Roll" valueReference="1023" description="Roll of the body relative to LVLH" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eulerAngle_rad_Pitch" valueReference="1024" description="Pitch of the body relative to LVLH" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eulerAngle_rad_Yaw" valueReference="1025" description="Yaw of the body relative to LVLH" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eulerAngleWrtEi_rad_Roll" valueReference="1026" description="Roll of the body relative to J2000" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eulerAngleWrtEi_rad_Pitch" valueReference="1027" description="Pitch of the body relative to J2000" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="eulerAngleWrtEi_rad_Yaw" valueReference="1028" description="Yaw of the body relative to J2000" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="bodyAngularVelocityWrtEi_rad_s_Roll" valueReference="1029" description="Body rate wrt J2000, body X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="bodyAngularVelocityWrtEi_rad_s_Pitch" valueReference="1030" description="Body rate wrt J2000, body Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="bodyAngularVelocityWrtEi_rad_s_Yaw" valueReference="1031" description="Body rate wrt J2000, body Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_eiToBody_s" valueReference="1032" description="Attitude quaternion J2000 to body (Hamilton, scalar)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_eiToBody_x" valueReference="1033" description="Attitude quaternion J2000 to body, x" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_eiToBody_y" valueReference="1034" description="Attitude quaternion J2000 to body, y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="q_eiToBody_z" valueReference="1035" description="Attitude quaternion J2000 to body, z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
+      <Unknown index="42"/>
+      <Unknown index="43"/>
+      <Unknown index="44"/>
+      <Unknown index="45"/>
+      <Unknown index="46"/>
+      <Unknown index="47"/>
+      <Unknown index="48"/>
+      <Unknown index="49"/>
+      <Unknown index="50"/>
+      <Unknown index="51"/>
+      <Unknown index="52"/>
+      <Unknown index="53"/>
+      <Unknown index="54"/>
+      <Unknown index="55"/>
+      <Unknown index="56"/>
+      <Unknown index="57"/>
+      <Unknown index="58"/>
+      <Unknown index="59"/>
+      <Unknown index="60"/>
+      <Unknown index="61"/>
+      <Unknown index="62"/>
+      <Unknown index="63"/>
+      <Unknown index="64"/>
+      <Unknown index="65"/>
+      <Unknown index="66"/>
+      <Unknown index="67"/>
+      <Unknown index="68"/>
+      <Unknown index="69"/>
+      <Unknown index="70"/>
+      <Unknown index="71"/>
+      <Unknown index="72"/>
+      <Unknown index="73"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>

@@ -1,0 +1,811 @@
+//! One FMU instance: the FMI 2.0 co-simulation state machine around a [`Simulation`], in safe
+//! Rust. The C exports in [`super`] only translate pointers and call these methods.
+//!
+//! Every method returns `Ok(status)` or a [`Failure`] that says why; the export logs it
+//! through the master's logger callback, naming the function and the instance state.
+
+use crate::outputs::{Outputs, COLUMNS};
+use crate::scenario::{self, Scenario};
+use crate::simulation::{DataDir, ExternalInputs, Simulation, Snapshot};
+use crate::variables::{self, Access, Causality, Value, VarType, Variable};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// States of the FMI 2.0 co-simulation state machine (stepInProgress and stepCanceled never
+/// occur: the FMU computes synchronously).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+    Fatal,
+}
+
+/// FMI status codes, as in `fmi2Status`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+/// Why a call failed: the status to return and the message to log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Failure {
+    pub status: Status,
+    pub message: String,
+}
+
+impl Failure {
+    pub fn error(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Error,
+            message: message.into(),
+        }
+    }
+    pub fn discard(message: impl Into<String>) -> Self {
+        Self {
+            status: Status::Discard,
+            message: message.into(),
+        }
+    }
+}
+
+pub type CallResult<T> = Result<T, Failure>;
+
+/// The parameter values set by the master (everything else keeps the scenario's value).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Params {
+    pub case: String,
+    pub scenario_file: String,
+    pub internal_loads: bool,
+    /// Scenario-value parameters set by the master, by value reference.
+    pub overrides: BTreeMap<u32, Value>,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            case: variables::DEFAULT_CASE.into(),
+            scenario_file: String::new(),
+            internal_loads: true,
+            overrides: BTreeMap::new(),
+        }
+    }
+}
+
+impl Params {
+    /// The selected scenario before the overrides.
+    pub fn base_scenario(&self) -> Result<Scenario, String> {
+        if self.scenario_file.is_empty() {
+            scenario::case(&self.case).map_err(|e| e.to_string())
+        } else {
+            load_scenario_file(&self.scenario_file)
+        }
+    }
+
+    /// The scenario the simulation runs: the selected one with the overrides, validated.
+    pub fn scenario(&self) -> Result<Scenario, String> {
+        variables::apply_overrides(self.base_scenario()?, &self.overrides, self.internal_loads)
+    }
+}
+
+fn load_scenario_file(path: &str) -> Result<Scenario, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read scenario file '{path}': {e}"))?;
+    Scenario::from_toml(&text, path).map_err(|e| e.to_string())
+}
+
+/// The serialisable part of an FMU state.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct SavedState {
+    /// GUID of the FMU that wrote it (a state is only read back by the same interface).
+    pub guid: String,
+    pub phase: Phase,
+    pub params: Params,
+    pub inputs: [f64; 9],
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// The simulation (after initialization): its scenario as TOML and its mutable state.
+    pub sim: Option<(String, Snapshot)>,
+}
+
+/// An FMU state as handed to the master (`fmi2FMUstate` points to one).
+pub struct FmuState {
+    magic: u64,
+    pub saved: SavedState,
+    /// In-memory copy of the simulation (absent after deserialization: rebuilt on set).
+    pub sim: Option<Simulation>,
+}
+
+const STATE_MAGIC: u64 = 0x5349_5844_4f46_5354; // "SIXDOFST"
+const INSTANCE_MAGIC: u64 = 0x5349_5844_4f46_494e; // "SIXDOFIN"
+
+impl FmuState {
+    pub fn is_valid(&self) -> bool {
+        self.magic == STATE_MAGIC
+    }
+    pub fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+}
+
+/// Logger of the master: a closure over the C callback (or a test sink).
+pub type LogSink = Box<dyn Fn(Status, &str, &str) + Send>;
+
+pub struct Instance {
+    magic: u64,
+    pub name: String,
+    log_sink: LogSink,
+    pub logging_on: bool,
+    /// Categories enabled by fmi2SetDebugLogging (empty: all).
+    pub categories: Vec<String>,
+    pub phase: Phase,
+    pub data_dir: DataDir,
+    pub params: Params,
+    pub inputs: [f64; 9],
+    pub start_time: f64,
+    pub stop_time: Option<f64>,
+    /// Built in initialization mode on demand (for outputs) and at its exit.
+    pub sim: Option<Simulation>,
+    outputs_cache: Option<Outputs>,
+    /// Strings returned by the last fmi2GetString (valid until the next one).
+    pub string_buf: Vec<std::ffi::CString>,
+}
+
+impl Instance {
+    pub fn new(name: &str, data_dir: DataDir, logging_on: bool, log_sink: LogSink) -> Self {
+        Self {
+            magic: INSTANCE_MAGIC,
+            name: name.to_string(),
+            log_sink,
+            logging_on,
+            categories: Vec::new(),
+            phase: Phase::Instantiated,
+            data_dir,
+            params: Params::default(),
+            inputs: [0.0; 9],
+            start_time: 0.0,
+            stop_time: None,
+            sim: None,
+            outputs_cache: None,
+            string_buf: Vec::new(),
+        }
+    }
+
+    pub fn is_valid(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+
+    pub fn invalidate(&mut self) {
+        self.magic = 0;
+    }
+
+    /// Logs through the master's callback. Errors, discards and warnings are always logged
+    /// (unless fmi2SetDebugLogging enabled a category list without their category); the call
+    /// trace only with debug logging on and `logAll`.
+    pub fn log(&self, status: Status, message: &str) {
+        let category = match status {
+            Status::Ok => "logAll",
+            Status::Warning => "logStatusWarning",
+            Status::Discard => "logStatusDiscard",
+            Status::Error | Status::Fatal => "logStatusError",
+        };
+        let enabled = if status == Status::Ok {
+            self.logging_on
+                && (self.categories.is_empty() || self.categories.iter().any(|c| c == "logAll"))
+        } else {
+            self.categories.is_empty()
+                || self
+                    .categories
+                    .iter()
+                    .any(|c| c == category || c == "logAll")
+        };
+        if enabled {
+            (self.log_sink)(status, category, message);
+        }
+    }
+
+    fn require(&self, fname: &str, allowed: &[Phase]) -> CallResult<()> {
+        if allowed.contains(&self.phase) {
+            Ok(())
+        } else {
+            Err(Failure::error(format!(
+                "not allowed in state {:?} (allowed in: {})",
+                self.phase,
+                allowed
+                    .iter()
+                    .map(|p| format!("{p:?}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )))
+            .map_err(|f: Failure| Failure {
+                message: format!("{fname} {}", f.message),
+                ..f
+            })
+        }
+    }
+
+    /// FMI time of the simulation time `t`.
+    fn fmi_time(&self, t: f64) -> f64 {
+        self.start_time + t
+    }
+
+    pub fn current_time(&self) -> f64 {
+        self.fmi_time(self.sim.as_ref().map_or(0.0, |s| s.time_s()))
+    }
+
+    fn external_inputs(&self) -> ExternalInputs {
+        let i = &self.inputs;
+        ExternalInputs {
+            force_body_n: [i[0], i[1], i[2]].into(),
+            torque_body_nm: [i[3], i[4], i[5]].into(),
+            force_j2000_n: [i[6], i[7], i[8]].into(),
+        }
+    }
+
+    fn invalidate_sim_for_parameters(&mut self) {
+        if self.phase == Phase::InitializationMode {
+            self.sim = None;
+        }
+        self.outputs_cache = None;
+    }
+
+    /// The simulation; in initialization mode built from the current parameters on demand.
+    fn ensure_sim(&mut self) -> CallResult<&mut Simulation> {
+        if self.sim.is_none() {
+            let sc = self
+                .params
+                .scenario()
+                .map_err(|e| Failure::error(format!("cannot build the scenario: {e}")))?;
+            let mut sim = Simulation::new(&sc, &self.data_dir).map_err(|e| {
+                Failure::error(format!(
+                    "cannot create the simulation of scenario '{}': {e}",
+                    sc.name
+                ))
+            })?;
+            sim.inputs = self.external_inputs();
+            self.sim = Some(sim);
+            self.outputs_cache = None;
+        }
+        Ok(self.sim.as_mut().expect("just built"))
+    }
+
+    fn outputs(&mut self) -> CallResult<Outputs> {
+        if let Some(o) = self.outputs_cache {
+            return Ok(o);
+        }
+        let inputs = self.external_inputs();
+        let sim = self.ensure_sim()?;
+        sim.inputs = inputs;
+        let o = sim.outputs();
+        self.outputs_cache = Some(o);
+        Ok(o)
+    }
+
+    // --- life cycle -----------------------------------------------------------------------
+
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> CallResult<Status> {
+        if self.phase == Phase::Fatal {
+            return Err(Failure::error(
+                "fmi2SetDebugLogging not allowed in state Fatal",
+            ));
+        }
+        for c in categories {
+            if !variables::LOG_CATEGORIES.iter().any(|(n, _)| n == c) {
+                return Err(Failure::error(format!(
+                    "fmi2SetDebugLogging: unknown log category '{c}' (known: {})",
+                    variables::LOG_CATEGORIES
+                        .iter()
+                        .map(|(n, _)| *n)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            }
+        }
+        self.logging_on = on;
+        self.categories = categories.to_vec();
+        Ok(Status::Ok)
+    }
+
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> CallResult<Status> {
+        self.require("fmi2SetupExperiment", &[Phase::Instantiated])?;
+        if !start.is_finite() {
+            return Err(Failure::error(format!(
+                "fmi2SetupExperiment: startTime must be finite, got {start}"
+            )));
+        }
+        if let Some(t) = tolerance {
+            if !(t.is_finite() && t >= 0.0) {
+                return Err(Failure::error(format!(
+                    "fmi2SetupExperiment: tolerance must be finite and >= 0, got {t}"
+                )));
+            }
+        }
+        if let Some(s) = stop {
+            if !(s.is_finite() && s >= start) {
+                return Err(Failure::error(format!(
+                    "fmi2SetupExperiment: stopTime {s} must be finite and >= startTime {start}"
+                )));
+            }
+        }
+        self.start_time = start;
+        self.stop_time = stop;
+        Ok(Status::Ok)
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> CallResult<Status> {
+        self.require("fmi2EnterInitializationMode", &[Phase::Instantiated])?;
+        self.phase = Phase::InitializationMode;
+        self.sim = None;
+        self.outputs_cache = None;
+        Ok(Status::Ok)
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> CallResult<Status> {
+        self.require("fmi2ExitInitializationMode", &[Phase::InitializationMode])?;
+        self.ensure_sim()
+            .map_err(|f| Failure::error(format!("fmi2ExitInitializationMode: {}", f.message)))?;
+        self.phase = Phase::StepComplete;
+        self.outputs_cache = None;
+        Ok(Status::Ok)
+    }
+
+    pub fn terminate(&mut self) -> CallResult<Status> {
+        self.require("fmi2Terminate", &[Phase::StepComplete, Phase::StepFailed])?;
+        self.phase = Phase::Terminated;
+        Ok(Status::Ok)
+    }
+
+    pub fn reset(&mut self) -> CallResult<Status> {
+        if self.phase == Phase::Fatal {
+            return Err(Failure::error("fmi2Reset not allowed in state Fatal"));
+        }
+        self.phase = Phase::Instantiated;
+        self.params = Params::default();
+        self.inputs = [0.0; 9];
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.sim = None;
+        self.outputs_cache = None;
+        Ok(Status::Ok)
+    }
+
+    // --- variables ------------------------------------------------------------------------
+
+    fn lookup(&self, fname: &str, vr: u32, ty: VarType) -> CallResult<&'static Variable> {
+        variables::by_vr(vr, ty).ok_or_else(|| {
+            let hint = match variables::by_vr_any(vr) {
+                Some(v) => format!(" ({} is of type {})", v.name, v.ty.name()),
+                None => String::new(),
+            };
+            Failure::error(format!(
+                "{fname}: unknown value reference {vr} for type {}{hint}",
+                ty.name()
+            ))
+        })
+    }
+
+    const GET_PHASES: [Phase; 5] = [
+        Phase::InitializationMode,
+        Phase::StepComplete,
+        Phase::StepFailed,
+        Phase::Terminated,
+        Phase::Error,
+    ];
+
+    /// Whether parameter values are read from the built simulation (after initialization)
+    /// rather than from the parameters set so far.
+    fn params_from_sim(&self) -> bool {
+        self.sim.is_some() && self.phase != Phase::InitializationMode
+    }
+
+    fn scenario_value(&self, fname: &str, v: &Variable) -> CallResult<Scenario> {
+        if let (true, Some(sim)) = (self.params_from_sim(), &self.sim) {
+            return Ok(sim.scenario().clone());
+        }
+        self.params.base_scenario().map_err(|e| {
+            Failure::error(format!(
+                "{fname}: cannot read {} (vr {}): {e}",
+                v.name, v.vr
+            ))
+        })
+    }
+
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult<Status> {
+        let f = "fmi2GetReal";
+        self.require(f, &Self::GET_PHASES)?;
+        for (k, vr) in vrs.iter().enumerate() {
+            let v = self.lookup(f, *vr, VarType::Real)?;
+            out[k] = match v.access {
+                Access::Output(i) => (COLUMNS[i].get)(&self.outputs().map_err(|e| Failure {
+                    message: format!("{f}: {} (vr {vr}): {}", v.name, e.message),
+                    ..e
+                })?),
+                Access::Input(i) => self.inputs[i],
+                Access::Real { get, .. } => match self.params.overrides.get(vr) {
+                    Some(Value::Real(x)) if !self.params_from_sim() => *x,
+                    _ => get(&self.scenario_value(f, v)?),
+                },
+                _ => unreachable!("real variable with non-real access"),
+            };
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult<Status> {
+        let f = "fmi2GetInteger";
+        self.require(f, &Self::GET_PHASES)?;
+        for (k, vr) in vrs.iter().enumerate() {
+            let v = self.lookup(f, *vr, VarType::Integer)?;
+            out[k] = match v.access {
+                Access::Integer { get, .. } => match self.params.overrides.get(vr) {
+                    Some(Value::Integer(x)) if !self.params_from_sim() => *x,
+                    _ => get(&self.scenario_value(f, v)?),
+                },
+                _ => unreachable!("integer variable with non-integer access"),
+            };
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult<Status> {
+        let f = "fmi2GetBoolean";
+        self.require(f, &Self::GET_PHASES)?;
+        for (k, vr) in vrs.iter().enumerate() {
+            let v = self.lookup(f, *vr, VarType::Boolean)?;
+            out[k] = match v.access {
+                Access::InternalLoads => self.params.internal_loads,
+                Access::Boolean { get, .. } => match self.params.overrides.get(vr) {
+                    Some(Value::Boolean(x)) if !self.params_from_sim() => *x,
+                    _ => get(&self.scenario_value(f, v)?),
+                },
+                _ => unreachable!("boolean variable with non-boolean access"),
+            };
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
+        let f = "fmi2GetString";
+        self.require(f, &Self::GET_PHASES)?;
+        let mut out = Vec::with_capacity(vrs.len());
+        for vr in vrs {
+            let v = self.lookup(f, *vr, VarType::String)?;
+            out.push(match v.access {
+                Access::Case => self.params.case.clone(),
+                Access::ScenarioFile => self.params.scenario_file.clone(),
+                _ => unreachable!("string variable with non-string access"),
+            });
+        }
+        Ok(out)
+    }
+
+    /// Checks that `v` may be set now.
+    fn check_settable(&self, fname: &str, v: &Variable) -> CallResult<()> {
+        let what = |why: &str| {
+            Failure::error(format!(
+                "{fname}: {} (vr {}) {why} in state {:?}",
+                v.name, v.vr, self.phase
+            ))
+        };
+        match v.causality {
+            Causality::Output => Err(Failure::error(format!(
+                "{fname}: {} (vr {}) is an output and cannot be set",
+                v.name, v.vr
+            ))),
+            Causality::Parameter => match self.phase {
+                Phase::Instantiated | Phase::InitializationMode => Ok(()),
+                _ => Err(what(
+                    "is a fixed parameter: it can only be set before fmi2ExitInitializationMode, not",
+                )),
+            },
+            Causality::Input => match self.phase {
+                Phase::Instantiated | Phase::InitializationMode | Phase::StepComplete => Ok(()),
+                _ => Err(what("is an input and cannot be set")),
+            },
+        }
+    }
+
+    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> CallResult<Status> {
+        let f = "fmi2SetReal";
+        // Check everything first: a failing call changes nothing.
+        let mut vars = Vec::with_capacity(vrs.len());
+        for (vr, x) in vrs.iter().zip(vals) {
+            let v = self.lookup(f, *vr, VarType::Real)?;
+            self.check_settable(f, v)?;
+            if !x.is_finite() {
+                return Err(Failure::error(format!(
+                    "{f}: {} (vr {vr}): value {x} is not finite",
+                    v.name
+                )));
+            }
+            vars.push(v);
+        }
+        let mut params_changed = false;
+        for (v, x) in vars.iter().zip(vals) {
+            match v.access {
+                Access::Input(i) => self.inputs[i] = *x,
+                Access::Real { .. } => {
+                    self.params.overrides.insert(v.vr, Value::Real(*x));
+                    params_changed = true;
+                }
+                _ => unreachable!("checked"),
+            }
+        }
+        if params_changed {
+            self.invalidate_sim_for_parameters();
+        }
+        self.outputs_cache = None;
+        let inputs = self.external_inputs();
+        if let Some(sim) = self.sim.as_mut() {
+            sim.inputs = inputs;
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> CallResult<Status> {
+        let f = "fmi2SetInteger";
+        let mut vars = Vec::with_capacity(vrs.len());
+        for (vr, x) in vrs.iter().zip(vals) {
+            let v = self.lookup(f, *vr, VarType::Integer)?;
+            self.check_settable(f, v)?;
+            if *x < 0 {
+                return Err(Failure::error(format!(
+                    "{f}: {} (vr {vr}): value {x} must be >= 0",
+                    v.name
+                )));
+            }
+            vars.push(v);
+        }
+        for (v, x) in vars.iter().zip(vals) {
+            self.params.overrides.insert(v.vr, Value::Integer(*x));
+        }
+        if !vars.is_empty() {
+            self.invalidate_sim_for_parameters();
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> CallResult<Status> {
+        let f = "fmi2SetBoolean";
+        let mut vars = Vec::with_capacity(vrs.len());
+        for vr in vrs {
+            let v = self.lookup(f, *vr, VarType::Boolean)?;
+            self.check_settable(f, v)?;
+            vars.push(v);
+        }
+        for (v, x) in vars.iter().zip(vals) {
+            match v.access {
+                Access::InternalLoads => self.params.internal_loads = *x,
+                _ => {
+                    self.params.overrides.insert(v.vr, Value::Boolean(*x));
+                }
+            }
+        }
+        if !vars.is_empty() {
+            self.invalidate_sim_for_parameters();
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn set_string(&mut self, vrs: &[u32], vals: &[String]) -> CallResult<Status> {
+        let f = "fmi2SetString";
+        let mut vars = Vec::with_capacity(vrs.len());
+        for (vr, s) in vrs.iter().zip(vals) {
+            let v = self.lookup(f, *vr, VarType::String)?;
+            self.check_settable(f, v)?;
+            // Check the selection now, so the error names the call that made it.
+            match v.access {
+                Access::Case => {
+                    scenario::case(s).map_err(|e| {
+                        Failure::error(format!("{f}: {} (vr {vr}) = '{s}': {e}", v.name))
+                    })?;
+                }
+                Access::ScenarioFile if !s.is_empty() => {
+                    load_scenario_file(s)
+                        .map_err(|e| Failure::error(format!("{f}: {} (vr {vr}): {e}", v.name)))?;
+                }
+                _ => {}
+            }
+            vars.push(v);
+        }
+        for (v, s) in vars.iter().zip(vals) {
+            match v.access {
+                Access::Case => self.params.case = s.clone(),
+                Access::ScenarioFile => self.params.scenario_file = s.clone(),
+                _ => unreachable!("string variable with non-string access"),
+            }
+        }
+        if !vars.is_empty() {
+            self.invalidate_sim_for_parameters();
+        }
+        Ok(Status::Ok)
+    }
+
+    // --- stepping ---------------------------------------------------------------------------
+
+    pub fn do_step(&mut self, ccp: f64, h: f64) -> CallResult<Status> {
+        let f = "fmi2DoStep";
+        self.require(f, &[Phase::StepComplete])?;
+        if !(ccp.is_finite() && h.is_finite()) {
+            return Err(Failure::error(format!(
+                "{f}: currentCommunicationPoint {ccp} and communicationStepSize {h} must be finite"
+            )));
+        }
+        if h <= 0.0 {
+            return Err(Failure::error(format!(
+                "{f}: communicationStepSize must be > 0, got {h}"
+            )));
+        }
+        let now = self.current_time();
+        if (ccp - now).abs() > 1e-9 * now.abs().max(1.0) {
+            return Err(Failure::error(format!(
+                "{f}: currentCommunicationPoint {ccp} s is not the current time {now} s of the FMU"
+            )));
+        }
+        let inputs = self.external_inputs();
+        let sim = self.sim.as_mut().expect("StepComplete has a simulation");
+        if !sim.is_adaptive() {
+            let step = sim.step_size();
+            let n = h / step;
+            if (n - n.round()).abs() > 1e-9 * n.max(1.0) || n.round() < 1.0 {
+                return Err(Failure::error(format!(
+                    "{f}: communicationStepSize {h} s is not a multiple of the integration step {step} s (parameter integrationStep_s)"
+                )));
+            }
+        }
+        sim.inputs = inputs;
+        let target = sim.time_s() + h;
+        self.outputs_cache = None;
+        if let Err(e) = sim.advance_to(target) {
+            return Err(Failure::error(format!(
+                "{f}: step from {ccp} s failed: {e}"
+            )));
+        }
+        Ok(Status::Ok)
+    }
+
+    const STATUS_PHASES: [Phase; 2] = [Phase::StepComplete, Phase::StepFailed];
+
+    pub fn get_status(&self, fname: &str, kind: u32) -> CallResult<Status> {
+        self.require(fname, &Self::STATUS_PHASES)?;
+        Err(Failure::discard(format!(
+            "{fname}: status kind {} is not available: fmi2DoStep runs synchronously and never returns fmi2Pending",
+            kind_name(kind)
+        )))
+    }
+
+    pub fn get_real_status(&self, kind: u32) -> CallResult<f64> {
+        let f = "fmi2GetRealStatus";
+        self.require(f, &Self::STATUS_PHASES)?;
+        if kind == KIND_LAST_SUCCESSFUL_TIME {
+            Ok(self.current_time())
+        } else {
+            Err(Failure::discard(format!(
+                "{f}: status kind {} is not a real status (only fmi2LastSuccessfulTime is)",
+                kind_name(kind)
+            )))
+        }
+    }
+
+    pub fn get_boolean_status(&self, kind: u32) -> CallResult<bool> {
+        let f = "fmi2GetBooleanStatus";
+        self.require(f, &Self::STATUS_PHASES)?;
+        if kind == KIND_TERMINATED {
+            Ok(false)
+        } else {
+            Err(Failure::discard(format!(
+                "{f}: status kind {} is not a boolean status (only fmi2Terminated is)",
+                kind_name(kind)
+            )))
+        }
+    }
+
+    // --- FMU state ------------------------------------------------------------------------
+
+    const STATE_PHASES: [Phase; 6] = [
+        Phase::Instantiated,
+        Phase::InitializationMode,
+        Phase::StepComplete,
+        Phase::StepFailed,
+        Phase::Terminated,
+        Phase::Error,
+    ];
+
+    pub fn get_state(&self, fname: &str) -> CallResult<FmuState> {
+        self.require(fname, &Self::STATE_PHASES)?;
+        let sim = self.sim.clone();
+        Ok(FmuState {
+            magic: STATE_MAGIC,
+            saved: SavedState {
+                guid: variables::guid().to_string(),
+                phase: self.phase,
+                params: self.params.clone(),
+                inputs: self.inputs,
+                start_time: self.start_time,
+                stop_time: self.stop_time,
+                sim: sim.as_ref().map(|s| (s.scenario().to_toml(), s.snapshot())),
+            },
+            sim,
+        })
+    }
+
+    pub fn set_state(&mut self, st: &FmuState) -> CallResult<Status> {
+        let f = "fmi2SetFMUstate";
+        self.require(f, &Self::STATE_PHASES)?;
+        let s = &st.saved;
+        let sim = match (&st.sim, &s.sim) {
+            (Some(sim), _) => Some(sim.clone()),
+            (None, Some((toml, snap))) => {
+                let sc = Scenario::from_toml(toml, "FMU state").map_err(|e| {
+                    Failure::error(format!("{f}: the state's scenario is invalid: {e}"))
+                })?;
+                let mut sim = Simulation::new(&sc, &self.data_dir).map_err(|e| {
+                    Failure::error(format!("{f}: cannot rebuild the simulation: {e}"))
+                })?;
+                sim.restore(snap).map_err(|e| {
+                    Failure::error(format!("{f}: cannot restore the simulation: {e}"))
+                })?;
+                Some(sim)
+            }
+            (None, None) => None,
+        };
+        self.phase = s.phase;
+        self.params = s.params.clone();
+        self.inputs = s.inputs;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.sim = sim;
+        self.outputs_cache = None;
+        Ok(Status::Ok)
+    }
+
+    pub fn serialize_state(st: &FmuState) -> Vec<u8> {
+        serde_json::to_vec(&st.saved).expect("FMU state serialises")
+    }
+
+    pub fn deserialize_state(&self, bytes: &[u8]) -> CallResult<FmuState> {
+        let f = "fmi2DeSerializeFMUstate";
+        self.require(f, &Self::STATE_PHASES)?;
+        let saved: SavedState = serde_json::from_slice(bytes)
+            .map_err(|e| Failure::error(format!("{f}: not a serialized state of this FMU: {e}")))?;
+        if saved.guid != variables::guid() {
+            return Err(Failure::error(format!(
+                "{f}: the state was serialized by an FMU with GUID {}, this one is {}",
+                saved.guid,
+                variables::guid()
+            )));
+        }
+        Ok(FmuState {
+            magic: STATE_MAGIC,
+            saved,
+            sim: None,
+        })
+    }
+}
+
+pub const KIND_DO_STEP_STATUS: u32 = 0;
+pub const KIND_PENDING_STATUS: u32 = 1;
+pub const KIND_LAST_SUCCESSFUL_TIME: u32 = 2;
+pub const KIND_TERMINATED: u32 = 3;
+
+fn kind_name(kind: u32) -> String {
+    match kind {
+        KIND_DO_STEP_STATUS => "fmi2DoStepStatus".into(),
+        KIND_PENDING_STATUS => "fmi2PendingStatus".into(),
+        KIND_LAST_SUCCESSFUL_TIME => "fmi2LastSuccessfulTime".into(),
+        KIND_TERMINATED => "fmi2Terminated".into(),
+        k => format!("{k} (unknown)"),
+    }
+}

@@ -1,0 +1,885 @@
+//! The FMI variable table: the single source of the FMU's value references, names, causality,
+//! variability, types, units, descriptions and start values, and the generator of
+//! `modelDescription.xml`.
+//!
+//! * Outputs are the columns of [`crate::outputs::COLUMNS`] (all but `time`, which FMI has
+//!   natively), with the same names, units and descriptions; value reference
+//!   `OUTPUT_VR_BASE + column index`.
+//! * Inputs are the external loads of [`crate::simulation::ExternalInputs`] (body force, body
+//!   torque, J2000 force; through the CoM, held constant over each `fmi2DoStep`).
+//! * Parameters select the scenario (`case` or `scenarioFile`) and override its main values
+//!   when set before the end of initialization. A scenario-value parameter that was never set
+//!   keeps the value of the selected scenario; its declared start value is that of the default
+//!   case [`DEFAULT_CASE`].
+//!
+//! Value references are unique across all types (FMI 2.0 only requires uniqueness per type).
+//!
+//! Regenerate the checked-in `modelDescription/modelDescription.xml` with
+//! `cargo run --release -p fmu-build` (or `cargo run -p fmu-build -- --model-description-only`).
+
+use crate::outputs::COLUMNS;
+use crate::scenario::{self, GravityModelKind, Scenario};
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::sync::OnceLock;
+
+/// `modelIdentifier` of the FMU: the shared library is `binaries/<platform>/SixDof.so`.
+pub const MODEL_IDENTIFIER: &str = "SixDof";
+/// Case the FMU runs when no `case`/`scenarioFile` parameter is set.
+pub const DEFAULT_CASE: &str = "2";
+/// Value reference of the first output column (`COLUMNS[i]` has `OUTPUT_VR_BASE + i`).
+pub const OUTPUT_VR_BASE: u32 = 1000;
+/// Value reference of the first input (`INPUT_VR_BASE + k`, k = 0..9).
+pub const INPUT_VR_BASE: u32 = 100;
+/// Value references of the special parameters.
+pub const VR_CASE: u32 = 1;
+pub const VR_SCENARIO_FILE: u32 = 2;
+pub const VR_INTERNAL_LOADS: u32 = 59;
+/// DefaultExperiment of the generated model description.
+pub const DEFAULT_STOP_TIME: f64 = 28_800.0;
+pub const DEFAULT_STEP: f64 = 60.0;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    String,
+}
+
+impl VarType {
+    pub fn name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+            VarType::String => "String",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    Input,
+    Output,
+}
+
+impl Causality {
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Variability {
+    /// Set before the end of initialization only.
+    Fixed,
+    Continuous,
+}
+
+impl Variability {
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
+/// A value of any FMI type.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    Boolean(bool),
+    String(String),
+}
+
+/// How a variable reads and writes its value.
+#[derive(Clone, Copy)]
+pub enum Access {
+    /// Output column `COLUMNS[i]`.
+    Output(usize),
+    /// External input k: 0..3 body force, 3..6 body torque, 6..9 J2000 force.
+    Input(usize),
+    /// A real scenario value.
+    Real {
+        get: fn(&Scenario) -> f64,
+        set: fn(&mut Scenario, f64),
+    },
+    /// An integer scenario value; `set` rejects out-of-range values.
+    Integer {
+        get: fn(&Scenario) -> i32,
+        set: fn(&mut Scenario, i32) -> Result<(), String>,
+    },
+    /// A boolean scenario switch.
+    Boolean {
+        get: fn(&Scenario) -> bool,
+        set: fn(&mut Scenario, bool),
+    },
+    /// The `case` string parameter.
+    Case,
+    /// The `scenarioFile` string parameter.
+    ScenarioFile,
+    /// The `internalLoads` boolean parameter.
+    InternalLoads,
+}
+
+/// One FMI scalar variable.
+#[derive(Clone)]
+pub struct Variable {
+    pub vr: u32,
+    pub name: &'static str,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub unit: Option<&'static str>,
+    pub description: &'static str,
+    pub access: Access,
+}
+
+impl Variable {
+    pub fn is_parameter(&self) -> bool {
+        self.causality == Causality::Parameter
+    }
+
+    /// The declared start value (none for outputs).
+    pub fn start(&self) -> Option<Value> {
+        let sc = default_scenario();
+        match self.access {
+            Access::Output(_) => None,
+            Access::Input(_) => Some(Value::Real(0.0)),
+            Access::Real { get, .. } => Some(Value::Real(get(sc))),
+            Access::Integer { get, .. } => Some(Value::Integer(get(sc))),
+            Access::Boolean { get, .. } => Some(Value::Boolean(get(sc))),
+            Access::Case => Some(Value::String(DEFAULT_CASE.into())),
+            Access::ScenarioFile => Some(Value::String(String::new())),
+            Access::InternalLoads => Some(Value::Boolean(true)),
+        }
+    }
+}
+
+fn default_scenario() -> &'static Scenario {
+    static SC: OnceLock<Scenario> = OnceLock::new();
+    SC.get_or_init(|| scenario::case(DEFAULT_CASE).expect("the default case is valid"))
+}
+
+/// Names of the external inputs, in `ExternalInputs` order.
+pub const INPUT_NAMES: [(&str, &str, &str); 9] = [
+    (
+        "forceBody_N_X",
+        "N",
+        "External force through the CoM, body X",
+    ),
+    (
+        "forceBody_N_Y",
+        "N",
+        "External force through the CoM, body Y",
+    ),
+    (
+        "forceBody_N_Z",
+        "N",
+        "External force through the CoM, body Z",
+    ),
+    (
+        "torqueBody_Nm_X",
+        "N.m",
+        "External torque about the CoM, body X",
+    ),
+    (
+        "torqueBody_Nm_Y",
+        "N.m",
+        "External torque about the CoM, body Y",
+    ),
+    (
+        "torqueBody_Nm_Z",
+        "N.m",
+        "External torque about the CoM, body Z",
+    ),
+    (
+        "forceEi_N_X",
+        "N",
+        "External force through the CoM, J2000 X",
+    ),
+    (
+        "forceEi_N_Y",
+        "N",
+        "External force through the CoM, J2000 Y",
+    ),
+    (
+        "forceEi_N_Z",
+        "N",
+        "External force through the CoM, J2000 Z",
+    ),
+];
+
+macro_rules! real_param {
+    ($vr:expr, $name:literal, $unit:literal, $desc:literal, |$s:ident| $place:expr) => {
+        Variable {
+            vr: $vr,
+            name: $name,
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some($unit),
+            description: $desc,
+            access: Access::Real {
+                get: |$s: &Scenario| $place,
+                set: |$s: &mut Scenario, v: f64| $place = v,
+            },
+        }
+    };
+}
+
+macro_rules! bool_param {
+    ($vr:expr, $name:literal, $desc:literal, |$s:ident| $place:expr) => {
+        Variable {
+            vr: $vr,
+            name: $name,
+            ty: VarType::Boolean,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: $desc,
+            access: Access::Boolean {
+                get: |$s: &Scenario| $place,
+                set: |$s: &mut Scenario, v: bool| $place = v,
+            },
+        }
+    };
+}
+
+fn inertia_set(s: &mut Scenario, i: usize, j: usize, v: f64) {
+    s.vehicle.inertia_kg_m2[i][j] = v;
+    s.vehicle.inertia_kg_m2[j][i] = v;
+}
+
+fn build_table() -> Vec<Variable> {
+    let mut t = vec![
+        Variable {
+            vr: VR_CASE,
+            name: "case",
+            ty: VarType::String,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: "Embedded NESC case id (e.g. 2, 3B, 9D); ignored when scenarioFile is set",
+            access: Access::Case,
+        },
+        Variable {
+            vr: VR_SCENARIO_FILE,
+            name: "scenarioFile",
+            ty: VarType::String,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: "Path of a scenario TOML file; overrides case when non-empty",
+            access: Access::ScenarioFile,
+        },
+        real_param!(10, "initialPositionEi_m_X", "m", "Initial CoM position, J2000, X (overrides the scenario when set)", |s| s.orbit.position_j2000_m[0]),
+        real_param!(11, "initialPositionEi_m_Y", "m", "Initial CoM position, J2000, Y (overrides the scenario when set)", |s| s.orbit.position_j2000_m[1]),
+        real_param!(12, "initialPositionEi_m_Z", "m", "Initial CoM position, J2000, Z (overrides the scenario when set)", |s| s.orbit.position_j2000_m[2]),
+        real_param!(13, "initialVelocityEi_m_s_X", "m/s", "Initial CoM velocity, J2000, X (overrides the scenario when set)", |s| s.orbit.velocity_j2000_m_s[0]),
+        real_param!(14, "initialVelocityEi_m_s_Y", "m/s", "Initial CoM velocity, J2000, Y (overrides the scenario when set)", |s| s.orbit.velocity_j2000_m_s[1]),
+        real_param!(15, "initialVelocityEi_m_s_Z", "m/s", "Initial CoM velocity, J2000, Z (overrides the scenario when set)", |s| s.orbit.velocity_j2000_m_s[2]),
+        real_param!(16, "initialEulerLvlh_deg_Roll", "deg", "Initial roll relative to LVLH (overrides the scenario when set)", |s| s.attitude.roll_deg),
+        real_param!(17, "initialEulerLvlh_deg_Pitch", "deg", "Initial pitch relative to LVLH (overrides the scenario when set)", |s| s.attitude.pitch_deg),
+        real_param!(18, "initialEulerLvlh_deg_Yaw", "deg", "Initial yaw relative to LVLH (overrides the scenario when set)", |s| s.attitude.yaw_deg),
+        real_param!(20, "mass_kg", "kg", "Vehicle mass (overrides the scenario when set)", |s| s.vehicle.mass_kg),
+        real_param!(21, "cmStructural_m_X", "m", "Centre of mass in the structural frame, X (overrides the scenario when set)", |s| s.vehicle.cm_structural_m[0]),
+        real_param!(22, "cmStructural_m_Y", "m", "Centre of mass in the structural frame, Y (overrides the scenario when set)", |s| s.vehicle.cm_structural_m[1]),
+        real_param!(23, "cmStructural_m_Z", "m", "Centre of mass in the structural frame, Z (overrides the scenario when set)", |s| s.vehicle.cm_structural_m[2]),
+        real_param!(24, "inertia_kg_m2_XX", "kg.m2", "Inertia about the CoM, structural axes, XX (overrides the scenario when set)", |s| s.vehicle.inertia_kg_m2[0][0]),
+        real_param!(25, "inertia_kg_m2_YY", "kg.m2", "Inertia about the CoM, structural axes, YY (overrides the scenario when set)", |s| s.vehicle.inertia_kg_m2[1][1]),
+        real_param!(26, "inertia_kg_m2_ZZ", "kg.m2", "Inertia about the CoM, structural axes, ZZ (overrides the scenario when set)", |s| s.vehicle.inertia_kg_m2[2][2]),
+        Variable {
+            vr: 27,
+            name: "inertia_kg_m2_XY",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("kg.m2"),
+            description: "Inertia about the CoM, structural axes, XY = YX (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| s.vehicle.inertia_kg_m2[0][1],
+                set: |s, v| inertia_set(s, 0, 1, v),
+            },
+        },
+        Variable {
+            vr: 28,
+            name: "inertia_kg_m2_XZ",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("kg.m2"),
+            description: "Inertia about the CoM, structural axes, XZ = ZX (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| s.vehicle.inertia_kg_m2[0][2],
+                set: |s, v| inertia_set(s, 0, 2, v),
+            },
+        },
+        Variable {
+            vr: 29,
+            name: "inertia_kg_m2_YZ",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("kg.m2"),
+            description: "Inertia about the CoM, structural axes, YZ = ZY (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| s.vehicle.inertia_kg_m2[1][2],
+                set: |s, v| inertia_set(s, 1, 2, v),
+            },
+        },
+        real_param!(30, "integrationStep_s", "s", "Integration step (RK4) or maximum step (adaptive); doStep sizes must be multiples of it (RK4) (overrides the scenario when set)", |s| s.integrator.step_s),
+        Variable {
+            vr: 40,
+            name: "gravityDegree",
+            ty: VarType::Integer,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: "Spherical-harmonic degree of the Earth's gravity field; 0 = point mass (overrides the scenario when set)",
+            access: Access::Integer {
+                get: |s| match s.gravity.model {
+                    GravityModelKind::PointMass => 0,
+                    GravityModelKind::SphericalHarmonics => s.gravity.degree as i32,
+                },
+                set: |s, v| {
+                    if v < 0 {
+                        return Err(format!("gravityDegree must be >= 0, got {v}"));
+                    }
+                    s.gravity.degree = v as usize;
+                    s.gravity.model = if v == 0 {
+                        GravityModelKind::PointMass
+                    } else {
+                        GravityModelKind::SphericalHarmonics
+                    };
+                    Ok(())
+                },
+            },
+        },
+        Variable {
+            vr: 41,
+            name: "gravityOrder",
+            ty: VarType::Integer,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: "Spherical-harmonic order of the Earth's gravity field (<= degree) (overrides the scenario when set)",
+            access: Access::Integer {
+                get: |s| match s.gravity.model {
+                    GravityModelKind::PointMass => 0,
+                    GravityModelKind::SphericalHarmonics => s.gravity.order as i32,
+                },
+                set: |s, v| {
+                    if v < 0 {
+                        return Err(format!("gravityOrder must be >= 0, got {v}"));
+                    }
+                    s.gravity.order = v as usize;
+                    Ok(())
+                },
+            },
+        },
+        bool_param!(50, "gravityGradientTorque", "Gravity-gradient torque on the vehicle (overrides the scenario when set)", |s| s.gravity.gravity_gradient_torque),
+        bool_param!(51, "sunGravity", "Third-body gravity of the Sun (overrides the scenario when set)", |s| s.third_body.sun),
+        bool_param!(52, "moonGravity", "Third-body gravity of the Moon (overrides the scenario when set)", |s| s.third_body.moon),
+        bool_param!(53, "drag", "Aerodynamic drag (needs the scenario's atmosphere) (overrides the scenario when set)", |s| s.drag.enabled),
+        Variable {
+            vr: VR_INTERNAL_LOADS,
+            name: "internalLoads",
+            ty: VarType::Boolean,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: "Apply the scenario's scheduled loads internally; false drops them so a master applies them through the inputs",
+            access: Access::InternalLoads,
+        },
+    ];
+    for (k, (name, unit, desc)) in INPUT_NAMES.iter().enumerate() {
+        t.push(Variable {
+            vr: INPUT_VR_BASE + k as u32,
+            name,
+            ty: VarType::Real,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            unit: Some(unit),
+            description: desc,
+            access: Access::Input(k),
+        });
+    }
+    for (i, c) in COLUMNS.iter().enumerate() {
+        if c.name == "time" {
+            continue;
+        }
+        t.push(Variable {
+            vr: OUTPUT_VR_BASE + i as u32,
+            name: c.name,
+            ty: VarType::Real,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            unit: Some(c.unit),
+            description: c.description,
+            access: Access::Output(i),
+        });
+    }
+    t
+}
+
+/// The variable table, in modelDescription order.
+pub fn variables() -> &'static [Variable] {
+    static T: OnceLock<Vec<Variable>> = OnceLock::new();
+    T.get_or_init(build_table)
+}
+
+/// The variable of a value reference and type.
+pub fn by_vr(vr: u32, ty: VarType) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.vr == vr && v.ty == ty)
+}
+
+/// The variable of a value reference, any type.
+pub fn by_vr_any(vr: u32) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.vr == vr)
+}
+
+pub fn by_name(name: &str) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.name == name)
+}
+
+/// Applies parameter overrides (value references of scenario-value parameters, in value-reference
+/// order) and the `internalLoads` switch to a base scenario, then validates it.
+pub fn apply_overrides(
+    mut sc: Scenario,
+    overrides: &BTreeMap<u32, Value>,
+    internal_loads: bool,
+) -> Result<Scenario, String> {
+    for (vr, val) in overrides {
+        let v = by_vr_any(*vr).ok_or_else(|| format!("unknown value reference {vr}"))?;
+        match (v.access, val) {
+            (Access::Real { set, .. }, Value::Real(x)) => set(&mut sc, *x),
+            (Access::Integer { set, .. }, Value::Integer(x)) => {
+                set(&mut sc, *x).map_err(|e| format!("{}: {e}", v.name))?
+            }
+            (Access::Boolean { set, .. }, Value::Boolean(x)) => set(&mut sc, *x),
+            _ => return Err(format!("{} cannot take the value {val:?}", v.name)),
+        }
+    }
+    if !internal_loads {
+        sc.loads.clear();
+    }
+    sc.validate().map_err(|e| e.to_string())?;
+    Ok(sc)
+}
+
+// ---------------------------------------------------------------------------------------------
+// modelDescription.xml (quick-xml + serde)
+
+#[derive(Serialize)]
+#[serde(rename = "fmiModelDescription")]
+struct ModelDescriptionXml {
+    #[serde(rename = "@fmiVersion")]
+    fmi_version: &'static str,
+    #[serde(rename = "@modelName")]
+    model_name: &'static str,
+    #[serde(rename = "@guid")]
+    guid: String,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@version")]
+    version: &'static str,
+    #[serde(rename = "@generationTool")]
+    generation_tool: String,
+    #[serde(rename = "@variableNamingConvention")]
+    naming: &'static str,
+    #[serde(rename = "@numberOfEventIndicators")]
+    event_indicators: u32,
+    #[serde(rename = "CoSimulation")]
+    co_simulation: CoSimulationXml,
+    #[serde(rename = "UnitDefinitions")]
+    units: UnitDefinitionsXml,
+    #[serde(rename = "LogCategories")]
+    log_categories: LogCategoriesXml,
+    #[serde(rename = "DefaultExperiment")]
+    default_experiment: DefaultExperimentXml,
+    #[serde(rename = "ModelVariables")]
+    model_variables: ModelVariablesXml,
+    #[serde(rename = "ModelStructure")]
+    model_structure: ModelStructureXml,
+}
+
+#[derive(Serialize)]
+struct CoSimulationXml {
+    #[serde(rename = "@modelIdentifier")]
+    model_identifier: &'static str,
+    #[serde(rename = "@needsExecutionTool")]
+    needs_execution_tool: bool,
+    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
+    variable_step: bool,
+    #[serde(rename = "@canInterpolateInputs")]
+    interpolate_inputs: bool,
+    #[serde(rename = "@maxOutputDerivativeOrder")]
+    max_output_derivative_order: u32,
+    #[serde(rename = "@canRunAsynchronuously")]
+    asynchronous: bool,
+    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
+    once_per_process: bool,
+    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
+    no_memory_management: bool,
+    #[serde(rename = "@canGetAndSetFMUstate")]
+    get_set_state: bool,
+    #[serde(rename = "@canSerializeFMUstate")]
+    serialize_state: bool,
+    #[serde(rename = "@providesDirectionalDerivative")]
+    directional_derivative: bool,
+}
+
+#[derive(Serialize)]
+struct UnitDefinitionsXml {
+    #[serde(rename = "Unit")]
+    units: Vec<UnitXml>,
+}
+
+#[derive(Serialize)]
+struct UnitXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "BaseUnit")]
+    base: BaseUnitXml,
+}
+
+#[derive(Serialize, Default)]
+struct BaseUnitXml {
+    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
+    kg: i32,
+    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
+    m: i32,
+    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
+    s: i32,
+    #[serde(rename = "@K", skip_serializing_if = "is_zero")]
+    k: i32,
+    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
+    rad: i32,
+    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
+    factor: Option<f64>,
+}
+
+fn is_zero(x: &i32) -> bool {
+    *x == 0
+}
+
+#[derive(Serialize)]
+struct LogCategoriesXml {
+    #[serde(rename = "Category")]
+    categories: Vec<CategoryXml>,
+}
+
+#[derive(Serialize)]
+struct CategoryXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@description")]
+    description: &'static str,
+}
+
+#[derive(Serialize)]
+struct DefaultExperimentXml {
+    #[serde(rename = "@startTime")]
+    start: f64,
+    #[serde(rename = "@stopTime")]
+    stop: f64,
+    #[serde(rename = "@stepSize")]
+    step: f64,
+}
+
+#[derive(Serialize)]
+struct ModelVariablesXml {
+    #[serde(rename = "ScalarVariable")]
+    vars: Vec<ScalarVariableXml>,
+}
+
+#[derive(Serialize)]
+struct ScalarVariableXml {
+    #[serde(rename = "@name")]
+    name: &'static str,
+    #[serde(rename = "@valueReference")]
+    vr: u32,
+    #[serde(rename = "@description")]
+    description: &'static str,
+    #[serde(rename = "@causality")]
+    causality: &'static str,
+    #[serde(rename = "@variability")]
+    variability: &'static str,
+    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
+    initial: Option<&'static str>,
+    #[serde(rename = "$value")]
+    ty: TypeXml,
+}
+
+#[derive(Serialize)]
+enum TypeXml {
+    Real {
+        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
+        unit: Option<&'static str>,
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<f64>,
+    },
+    Integer {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<i32>,
+    },
+    Boolean {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<bool>,
+    },
+    String {
+        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+        start: Option<String>,
+    },
+}
+
+#[derive(Serialize)]
+struct ModelStructureXml {
+    #[serde(rename = "Outputs")]
+    outputs: UnknownsXml,
+    #[serde(rename = "InitialUnknowns")]
+    initial_unknowns: UnknownsXml,
+}
+
+#[derive(Serialize)]
+struct UnknownsXml {
+    #[serde(rename = "Unknown")]
+    unknowns: Vec<UnknownXml>,
+}
+
+#[derive(Serialize)]
+struct UnknownXml {
+    #[serde(rename = "@index")]
+    index: usize,
+}
+
+/// Log categories the FMU declares (and accepts in `fmi2SetDebugLogging`).
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusError",
+        "Calls that return fmi2Error, with the reason",
+    ),
+    ("logStatusWarning", "Calls that return fmi2Warning"),
+    ("logStatusDiscard", "Calls that return fmi2Discard"),
+    ("logAll", "Everything, including a trace of the calls"),
+];
+
+fn unit_definitions() -> Vec<UnitXml> {
+    let u = |name, kg, m, s, k, rad, factor| UnitXml {
+        name,
+        base: BaseUnitXml {
+            kg,
+            m,
+            s,
+            k,
+            rad,
+            factor,
+        },
+    };
+    vec![
+        u("1", 0, 0, 0, 0, 0, None),
+        u("s", 0, 0, 1, 0, 0, None),
+        u("m", 0, 1, 0, 0, 0, None),
+        u("m/s", 0, 1, -1, 0, 0, None),
+        u("m/s2", 0, 1, -2, 0, 0, None),
+        u("kg", 1, 0, 0, 0, 0, None),
+        u("kg/m3", 1, -3, 0, 0, 0, None),
+        u("kg.m2", 1, 2, 0, 0, 0, None),
+        u("N", 1, 1, -2, 0, 0, None),
+        u("N.m", 1, 2, -2, 0, 0, None),
+        u("K", 0, 0, 0, 1, 0, None),
+        u("rad", 0, 0, 0, 0, 1, None),
+        u("rad/s", 0, 0, -1, 0, 1, None),
+        u("deg", 0, 0, 0, 0, 1, Some(std::f64::consts::PI / 180.0)),
+    ]
+}
+
+const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
+
+fn xml_with_guid(guid: &str) -> String {
+    let vars = variables();
+    let md = ModelDescriptionXml {
+        fmi_version: "2.0",
+        model_name: "SixDof",
+        guid: guid.to_string(),
+        description: "Verified 6-DOF spacecraft dynamics of the NESC orbital check cases",
+        version: env!("CARGO_PKG_VERSION"),
+        generation_tool: format!("sixdof {}", env!("CARGO_PKG_VERSION")),
+        naming: "flat",
+        event_indicators: 0,
+        co_simulation: CoSimulationXml {
+            model_identifier: MODEL_IDENTIFIER,
+            needs_execution_tool: false,
+            variable_step: true,
+            interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            asynchronous: false,
+            once_per_process: false,
+            no_memory_management: true,
+            get_set_state: true,
+            serialize_state: true,
+            directional_derivative: false,
+        },
+        units: UnitDefinitionsXml {
+            units: unit_definitions(),
+        },
+        log_categories: LogCategoriesXml {
+            categories: LOG_CATEGORIES
+                .iter()
+                .map(|(name, description)| CategoryXml { name, description })
+                .collect(),
+        },
+        default_experiment: DefaultExperimentXml {
+            start: 0.0,
+            stop: DEFAULT_STOP_TIME,
+            step: DEFAULT_STEP,
+        },
+        model_variables: ModelVariablesXml {
+            vars: vars
+                .iter()
+                .map(|v| {
+                    let start = v.start();
+                    ScalarVariableXml {
+                        name: v.name,
+                        vr: v.vr,
+                        description: v.description,
+                        causality: v.causality.name(),
+                        variability: v.variability.name(),
+                        initial: match v.causality {
+                            Causality::Parameter => Some("exact"),
+                            Causality::Output => Some("calculated"),
+                            Causality::Input => None,
+                        },
+                        ty: match (v.ty, start) {
+                            (VarType::Real, Some(Value::Real(x))) => TypeXml::Real {
+                                unit: v.unit,
+                                start: Some(x),
+                            },
+                            (VarType::Real, _) => TypeXml::Real {
+                                unit: v.unit,
+                                start: None,
+                            },
+                            (VarType::Integer, Some(Value::Integer(x))) => {
+                                TypeXml::Integer { start: Some(x) }
+                            }
+                            (VarType::Boolean, Some(Value::Boolean(x))) => {
+                                TypeXml::Boolean { start: Some(x) }
+                            }
+                            (VarType::String, Some(Value::String(x))) => {
+                                TypeXml::String { start: Some(x) }
+                            }
+                            (ty, s) => unreachable!("{}: start {s:?} for {ty:?}", v.name),
+                        },
+                    }
+                })
+                .collect(),
+        },
+        model_structure: {
+            let outs: Vec<UnknownXml> = vars
+                .iter()
+                .enumerate()
+                .filter(|(_, v)| v.causality == Causality::Output)
+                .map(|(i, _)| UnknownXml { index: i + 1 })
+                .collect();
+            let outs2 = outs.iter().map(|u| UnknownXml { index: u.index }).collect();
+            ModelStructureXml {
+                outputs: UnknownsXml { unknowns: outs },
+                initial_unknowns: UnknownsXml { unknowns: outs2 },
+            }
+        },
+    };
+    let mut body = String::new();
+    let mut ser = quick_xml::se::Serializer::new(&mut body);
+    ser.indent(' ', 2);
+    md.serialize(ser).expect("model description serialises");
+    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
+}
+
+fn fnv1a64(bytes: &[u8], seed: u64) -> u64 {
+    let mut h = seed;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// The GUID: a hash of the model description (variable table, capabilities, units) with a
+/// placeholder GUID, so any change to the interface changes it, and nothing else does.
+pub fn guid() -> &'static str {
+    static G: OnceLock<String> = OnceLock::new();
+    G.get_or_init(|| {
+        let text = xml_with_guid(GUID_PLACEHOLDER);
+        let a = fnv1a64(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
+        let b = fnv1a64(text.as_bytes(), 0x6c62_272e_07bb_0142);
+        format!(
+            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
+            a >> 32,
+            (a >> 16) & 0xffff,
+            a & 0xffff,
+            b >> 48,
+            b & 0xffff_ffff_ffff
+        )
+    })
+}
+
+/// The complete `modelDescription.xml`.
+pub fn model_description_xml() -> String {
+    xml_with_guid(guid())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn value_references_and_names_are_unique() {
+        let vars = variables();
+        let mut vrs: Vec<u32> = vars.iter().map(|v| v.vr).collect();
+        vrs.sort();
+        vrs.dedup();
+        assert_eq!(vrs.len(), vars.len());
+        let mut names: Vec<&str> = vars.iter().map(|v| v.name).collect();
+        names.sort();
+        names.dedup();
+        assert_eq!(names.len(), vars.len());
+    }
+
+    #[test]
+    fn every_output_column_but_time_is_an_output() {
+        let outs: Vec<&str> = variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.name)
+            .collect();
+        let cols: Vec<&str> = COLUMNS.iter().skip(1).map(|c| c.name).collect();
+        assert_eq!(outs, cols);
+    }
+
+    #[test]
+    fn guid_is_deterministic_and_in_the_xml() {
+        let x = model_description_xml();
+        assert!(x.contains(guid()));
+        assert_eq!(x, model_description_xml());
+    }
+
+    #[test]
+    fn overrides_apply_in_order() {
+        let mut o = BTreeMap::new();
+        o.insert(20, Value::Real(1234.0));
+        o.insert(27, Value::Real(-1.0));
+        let sc = apply_overrides(scenario::case("9D").unwrap(), &o, false).unwrap();
+        assert_eq!(sc.vehicle.mass_kg, 1234.0);
+        assert_eq!(sc.vehicle.inertia_kg_m2[1][0], -1.0);
+        assert!(sc.loads.is_empty());
+    }
+}
