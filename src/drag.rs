@@ -2,9 +2,12 @@
 //!
 //! The atmosphere rotates rigidly with the Earth at every altitude: its wind at position `r`
 //! is `ω × r`. The rotation axis is an input (a vector in the frame of `r` and `v`), so the
-//! caller chooses: in J2000 the axis that rotates is the pole of the true-of-date / Earth-fixed
-//! frame (`ω · T_J2000→ECEFᵀ ẑ`), which is ~0.1° from J2000 ẑ in 2007 (the wind, ~500 m/s, then
-//! changes direction by ~1 m/s — 1e-4 of the relative speed).
+//! caller chooses. The reference simulation (JEOD `WindVelocity`) uses the J2000 Z axis,
+//! `ω = (0, 0, ω_E)` in J2000; the physically better Earth-fixed pole (`T_J2000→ECEFᵀ ẑ`,
+//! ~0.1° away in 2007) tilts the ~500 m/s wind by ~1 m/s, which changes the 6B drag by ~8e-5
+//! and its direction by ~3e-5 rad relative to the reference. The reference also evaluates the
+//! wind (with the density) once per integration step at the step-start position and applies it
+//! with the current velocity.
 
 use crate::math::Vec3;
 
