@@ -11,6 +11,19 @@ pub fn spherical_earth_torque(r_body_m: &Vec3, mu: f64, inertia_kg_m2: &Mat3) ->
     3.0 * mu / (r2 * r) * u.cross(&(inertia_kg_m2 * u))
 }
 
+/// Gravity-gradient torque from the gradient tensor G = ∂a/∂r (body axes):
+/// τ = Σ m ρ × (G ρ) over the body, which with Σ m ρ ρᵀ = ½ tr(I)·1 − I and G symmetric is
+/// τ_i = −ε_ijk (I G)_jk. For the point-mass G = μ/r³ (3 r̂ r̂ᵀ − 1) it equals
+/// [`spherical_earth_torque`].
+pub fn tensor_torque(g_body: &Mat3, inertia_kg_m2: &Mat3) -> Vec3 {
+    let m = inertia_kg_m2 * g_body;
+    Vec3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

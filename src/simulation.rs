@@ -6,20 +6,28 @@
 //! one integration step, the applied loads over one step) are computed once into a
 //! [`StepContext`] at the start of each step and reused by every derivative call of that step.
 
+use crate::atmosphere::{Atmosphere, AtmosphereError};
 use crate::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
+use crate::drag::{drag_acceleration, EARTH_ROTATION_RATE};
 use crate::dynamics::{
     inertia_matrix, point_mass_gravity, semi_major_axis, state_derivative, BodyState, Loads,
     MassProperties, StateVec, STATE_LEN,
 };
+use crate::ephemeris::Ephemeris;
+use crate::geodetic::fixed_to_geodetic;
+use crate::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::integrator::{rk4_step, BulirschStoer};
-use crate::math::{Quat, Vec3};
+use crate::math::{Mat3, Quat, Vec3};
 use crate::outputs::Outputs;
+use crate::rnp::{EarthOrientation, PnCache, RnpMode};
 use crate::scenario::{
     AtmosphereModelKind, GravityModelKind, IntegratorKind, LoadFrame, LoadKind, Scenario,
-    ScenarioError,
+    ScenarioError, Scheduling,
 };
+use crate::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use crate::time::TimeModel;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Where the models find their run-time data files (gravity fields, ephemerides).
 #[derive(Debug, Clone, PartialEq)]
@@ -64,11 +72,26 @@ pub struct ExternalInputs {
 }
 
 /// Quantities held constant over one integration step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Default)]
 pub struct StepContext {
+    /// Start time of the step, s.
+    pub t_step: f64,
     pub force_body_n: Vec3,
     pub torque_body_nm: Vec3,
     pub force_j2000_n: Vec3,
+    /// Precession–nutation of the step (reference scheduling) and its memo.
+    pub pn: PnCache,
+    /// Atmosphere at the step-start position (reference scheduling): density, temperature and
+    /// the co-rotating wind, J2000.
+    pub air: Option<AirState>,
+}
+
+/// Atmosphere state at one point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AirState {
+    pub density_kg_m3: f64,
+    pub temperature_k: f64,
+    pub wind_j2000_m_s: Vec3,
 }
 
 /// Everything the models produce at one (t, state): the loads and the diagnostic quantities
@@ -76,6 +99,9 @@ pub struct StepContext {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Evaluation {
     pub loads: Loads,
+    pub t_j2000_to_fixed: Option<Mat3>,
+    pub gast_rad: f64,
+    pub air: Option<AirState>,
 }
 
 /// Serializable mutable state of a [`Simulation`].
@@ -88,55 +114,66 @@ pub struct Snapshot {
     pub inputs: Vec<f64>,
 }
 
+/// Immutable models of a run, shared by every derivative call.
+#[derive(Debug, Clone)]
+struct Models {
+    mu: f64,
+    mp: MassProperties,
+    time: TimeModel,
+    earth: EarthOrientation,
+    /// Earth orientation is needed inside the derivative (harmonics); otherwise only for
+    /// outputs and the step-start atmosphere.
+    earth_in_derivative: bool,
+    continuous: bool,
+    ephemeris: Option<Arc<Ephemeris>>,
+    sun: bool,
+    moon: bool,
+    atmosphere: Option<Atmosphere>,
+    /// Cd·A/m, m²/kg, when drag is on.
+    drag_cda_over_m: Option<f64>,
+    gg_torque: bool,
+}
+
+/// Mutable evaluation scratch (the harmonics evaluator keeps fixed work arrays).
+#[derive(Debug, Clone)]
+struct Scratch {
+    harmonics: Option<SphericalHarmonicGravity>,
+}
+
 #[derive(Debug, Clone)]
 pub struct Simulation {
     scenario: Scenario,
-    mp: MassProperties,
-    time: TimeModel,
-    mu: f64,
+    models: Models,
+    scratch: Scratch,
     state: BodyState,
     /// Time of the state, s since epoch. With RK4 this is always `step_index * h` exactly.
     t: f64,
     step_index: u64,
     h: f64,
     adaptive: Option<(BulirschStoer, f64)>,
+    pn_memo: PnCache,
+    warnings: Vec<String>,
     pub inputs: ExternalInputs,
 }
 
 impl Simulation {
     pub fn new(scenario: &Scenario, data: &DataDir) -> Result<Self, SimError> {
         scenario.validate()?;
-        let _ = data;
         let sc = scenario.clone();
-        let unavailable = |m: &str| SimError::ModelUnavailable {
+        let data_err = |m: String| SimError::Data {
             scenario: sc.name.clone(),
-            model: m.to_string(),
+            message: m,
         };
         if sc.constants_only {
-            return Err(SimError::Data {
-                scenario: sc.name.clone(),
-                message: "a constants-only scenario has no vehicle to simulate (see `sixdof run`)"
-                    .into(),
-            });
-        }
-        if sc.gravity.model == GravityModelKind::SphericalHarmonics {
-            return Err(unavailable("spherical-harmonic gravity"));
-        }
-        if sc.third_body.sun || sc.third_body.moon {
-            return Err(unavailable("third-body gravity (Sun/Moon ephemeris)"));
-        }
-        match sc.atmosphere.model {
-            AtmosphereModelKind::None => {}
-            AtmosphereModelKind::Met => return Err(unavailable("MET atmosphere")),
-            AtmosphereModelKind::Constant => {
-                return Err(unavailable("constant-density atmosphere"))
-            }
-        }
-        if sc.drag.enabled {
-            return Err(unavailable("aerodynamic drag"));
+            return Err(data_err(
+                "a constants-only scenario has no vehicle to simulate (see `sixdof run`)".into(),
+            ));
         }
         if sc.earth.polar_motion {
-            return Err(unavailable("polar motion"));
+            return Err(SimError::ModelUnavailable {
+                scenario: sc.name.clone(),
+                model: "polar motion (needs x_p, y_p inputs the scenario schema lacks)".into(),
+            });
         }
         let v = &sc.vehicle;
         let mp = MassProperties::new(
@@ -149,6 +186,65 @@ impl Simulation {
             sc.time.tai_minus_utc_s,
             sc.time.tai_minus_ut1_s,
         );
+        let continuous = sc.earth.scheduling == Scheduling::Continuous;
+        let mode = if continuous {
+            RnpMode::Continuous
+        } else {
+            RnpMode::ReferenceCompatible {
+                pn_interval_s: sc.earth.rnp_interval_s,
+            }
+        };
+        let harmonics = match sc.gravity.model {
+            GravityModelKind::PointMass => None,
+            GravityModelKind::SphericalHarmonics => {
+                let path = data.file(&sc.gravity.field);
+                let field =
+                    GravityField::from_gfc_file(&path).map_err(|e| data_err(e.to_string()))?;
+                let sh = SphericalHarmonicGravity::new(&field, sc.gravity.degree, sc.gravity.order)
+                    .map_err(|e| data_err(format!("{}: {e}", path.display())))?;
+                // The reference evaluates the field with the point-mass μ (see gravity module).
+                Some(sh.with_gm(sc.earth.mu_m3_s2))
+            }
+        };
+        let ephemeris = if sc.third_body.sun || sc.third_body.moon {
+            let path = data.file(&sc.third_body.ephemeris);
+            let e = Ephemeris::load(&path).map_err(|e| data_err(e.to_string()))?;
+            let (t0, t1) = (time.tdb_j2000_s(0.0), time.tdb_j2000_s(sc.run.duration_s));
+            e.check_covers(t0, t1)
+                .map_err(|e| data_err(e.to_string()))?;
+            Some(Arc::new(e))
+        } else {
+            None
+        };
+        let atmosphere = match sc.atmosphere.model {
+            AtmosphereModelKind::None => None,
+            AtmosphereModelKind::Met => Some(Atmosphere::Met {
+                f107: sc.atmosphere.f107,
+                f107_avg: sc.atmosphere.f107_avg,
+                ap: sc.atmosphere.ap,
+            }),
+            AtmosphereModelKind::Constant => Some(Atmosphere::Constant {
+                density: sc.atmosphere.density_kg_m3,
+            }),
+        };
+        let drag_cda_over_m = sc
+            .drag
+            .enabled
+            .then(|| sc.drag.cd * sc.drag.area_m2 / sc.vehicle.mass_kg);
+        let models = Models {
+            mu: sc.earth.mu_m3_s2,
+            mp,
+            time,
+            earth: EarthOrientation::new(time, mode),
+            earth_in_derivative: harmonics.is_some(),
+            continuous,
+            ephemeris,
+            sun: sc.third_body.sun,
+            moon: sc.third_body.moon,
+            atmosphere,
+            drag_cda_over_m,
+            gg_torque: sc.gravity.gravity_gradient_torque,
+        };
         let r = Vec3::from(sc.orbit.position_j2000_m);
         let vel = Vec3::from(sc.orbit.velocity_j2000_m_s);
         let extra = Vec3::from(sc.attitude.extra_rate_body_deg_s).map(f64::to_radians);
@@ -177,18 +273,22 @@ impl Simulation {
                 10.0,
             )),
         };
-        Ok(Self {
+        let mut sim = Self {
             h: sc.integrator.step_s,
-            mu: sc.earth.mu_m3_s2,
             scenario: sc,
-            mp,
-            time,
+            models,
+            scratch: Scratch { harmonics },
             state,
             t: 0.0,
             step_index: 0,
             adaptive,
+            pn_memo: PnCache::default(),
+            warnings: Vec::new(),
             inputs: ExternalInputs::default(),
-        })
+        };
+        // Evaluate once at t = 0 so a model that cannot run here fails now, not mid-run.
+        sim.step_context(0.0)?;
+        Ok(sim)
     }
 
     pub fn scenario(&self) -> &Scenario {
@@ -201,10 +301,10 @@ impl Simulation {
         &self.state
     }
     pub fn mass_properties(&self) -> &MassProperties {
-        &self.mp
+        &self.models.mp
     }
     pub fn time_model(&self) -> &TimeModel {
-        &self.time
+        &self.models.time
     }
     pub fn step_size(&self) -> f64 {
         self.h
@@ -213,13 +313,58 @@ impl Simulation {
         self.adaptive.is_some()
     }
 
-    /// Loads held over a step starting at `t`: the scenario's schedule (on at the first step at
-    /// or after start, off from the first step at or after end) plus the external inputs.
-    pub fn step_context(&self, t: f64) -> StepContext {
+    /// Warnings raised during the run (each once), e.g. an altitude outside a model's range.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    fn warn_once(&mut self, w: String) {
+        if !self.warnings.contains(&w) {
+            self.warnings.push(w);
+        }
+    }
+
+    /// Quantities held over a step starting at `t` from the current state: the scheduled loads
+    /// (on at the first step at or after start, off from the first step at or after end) plus
+    /// the external inputs, precession–nutation, and the step-start atmosphere.
+    pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
+        let mut ctx = self.loads_context(t);
+        // The memo survives across steps, so the nutation series runs once per 60 s.
+        let earth = self.models.earth.evaluate_in_step(t, t, &mut self.pn_memo);
+        ctx.pn = self.pn_memo.clone();
+        if let Some(atm) = &self.models.atmosphere {
+            if !self.models.continuous {
+                match air_state(
+                    atm,
+                    &self.models.time,
+                    t,
+                    &self.state.r_j2000_m,
+                    &earth.t_j2000_to_fixed,
+                ) {
+                    Ok(a) => ctx.air = Some(a),
+                    Err(AirError::AboveModel(w)) => {
+                        self.warn_once(w);
+                        ctx.air = Some(AirState::default());
+                    }
+                    Err(AirError::Fatal(m)) => {
+                        return Err(SimError::Data {
+                            scenario: self.scenario.name.clone(),
+                            message: m,
+                        })
+                    }
+                }
+            }
+        }
+        Ok(ctx)
+    }
+
+    fn loads_context(&self, t: f64) -> StepContext {
         let mut ctx = StepContext {
+            t_step: t,
             force_body_n: self.inputs.force_body_n,
             torque_body_nm: self.inputs.torque_body_nm,
             force_j2000_n: self.inputs.force_j2000_n,
+            ..Default::default()
         };
         // A step starting within a nanosecond of a switch time counts as at it: step times
         // are exact multiples of h, but schedules may be written in decimal.
@@ -244,44 +389,28 @@ impl Simulation {
         ctx
     }
 
-    /// All models at (t, state) with the step's held quantities.
-    pub fn evaluate(&self, t: f64, state: &BodyState, ctx: &StepContext) -> Evaluation {
-        let _ = t;
-        let r = &state.r_j2000_m;
-        let grav = point_mass_gravity(r, self.mu);
-        let t_body = state.t_j2000_to_body();
-        let force_j2000 = t_body.transpose() * ctx.force_body_n + ctx.force_j2000_n;
-        let mut torque = ctx.torque_body_nm;
-        if self.scenario.gravity.gravity_gradient_torque {
-            torque += crate::gravity_torque::spherical_earth_torque(
-                &(t_body * r),
-                self.mu,
-                &self.mp.inertia_kg_m2,
-            );
-        }
-        Evaluation {
-            loads: Loads {
-                grav_accel_j2000: grav,
-                nongrav_accel_j2000: force_j2000 / self.mp.mass_kg,
-                torque_body: torque,
-            },
-        }
-    }
-
-    fn derivative(&self, t: f64, y: &StateVec, ctx: &StepContext) -> StateVec {
+    fn derivative(
+        models: &Models,
+        scratch: &mut Scratch,
+        t: f64,
+        y: &StateVec,
+        ctx: &mut StepContext,
+    ) -> StateVec {
         let st = BodyState::from_vec(y);
-        let ev = self.evaluate(t, &st, ctx);
-        state_derivative(&st, &self.mp, &ev.loads)
+        let ev = models.evaluate(t, &st, ctx, scratch, false);
+        state_derivative(&st, &models.mp, &ev.loads)
     }
 
     /// Advances one integration step (RK4: exactly h; adaptive: one accepted step, not past
     /// `t_limit`).
     fn step_once(&mut self, t_limit: f64) -> Result<(), SimError> {
-        let ctx = self.step_context(self.t);
-        let y = self.state.to_vec();
         let t0 = self.t;
+        let mut ctx = self.step_context(t0)?;
+        let y = self.state.to_vec();
+        let models = &self.models;
+        let scratch = &mut self.scratch;
         let (t1, mut y1) = if let Some((mut bs, h_try)) = self.adaptive.take() {
-            let mut f = |t: f64, y: &StateVec| self.derivative(t, y, &ctx);
+            let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
             let (t1, y1, h_next) = bs.step(&mut f, t0, &y, h_try, t_limit);
             self.adaptive = Some((bs, h_next));
             (
@@ -294,7 +423,7 @@ impl Simulation {
             )
         } else {
             let h = self.h;
-            let mut f = |t: f64, y: &StateVec| self.derivative(t, y, &ctx);
+            let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
             let y1 = rk4_step(&mut f, t0, &y, h);
             self.step_index += 1;
             (self.step_index as f64 * h, y1)
@@ -405,11 +534,19 @@ impl Simulation {
         Ok(())
     }
 
-    /// The output quantities at the current state.
+    /// The output quantities at the current state (the models evaluated as at the start of a
+    /// step from it, so the accelerations are the derivative at this state).
     pub fn outputs(&self) -> Outputs {
         let st = &self.state;
-        let ctx = self.step_context(self.t);
-        let ev = self.evaluate(self.t, st, &ctx);
+        let mut probe = self.clone();
+        let mut ctx = match probe.step_context(self.t) {
+            Ok(c) => c,
+            Err(_) => self.loads_context(self.t),
+        };
+        let mut scratch = self.scratch.clone();
+        let ev = self
+            .models
+            .evaluate(self.t, st, &mut ctx, &mut scratch, true);
         let r = st.r_j2000_m;
         let v = st.v_j2000_m_s;
         let t_body = st.t_j2000_to_body();
@@ -418,20 +555,24 @@ impl Simulation {
         let e_ei = transform_to_euler(seq, &t_body);
         let a = ev.loads.grav_accel_j2000 + ev.loads.nongrav_accel_j2000;
         let q = st.q_j2000_to_body;
+        let t_fixed = ev.t_j2000_to_fixed.unwrap_or_else(Mat3::identity);
+        let r_fixed = t_fixed * r;
+        let geo = fixed_to_geodetic(&r_fixed);
+        let air = ev.air.unwrap_or_default();
         Outputs {
             time_s: self.t,
             r_j2000_m: r.into(),
             v_j2000_m_s: v.into(),
             accel_j2000_m_s2: a.into(),
             grav_j2000_m_s2: ev.loads.grav_accel_j2000.into(),
-            r_fixed_m: [f64::NAN; 3],
-            semi_major_axis_m: semi_major_axis(&r, &v, self.mu),
-            gast_rad: f64::NAN,
-            latitude_rad: f64::NAN,
-            longitude_rad: f64::NAN,
-            altitude_m: f64::NAN,
-            density_kg_m3: 0.0,
-            temperature_k: 0.0,
+            r_fixed_m: r_fixed.into(),
+            semi_major_axis_m: semi_major_axis(&r, &v, self.models.mu),
+            gast_rad: ev.gast_rad,
+            latitude_rad: geo.lat_rad,
+            longitude_rad: geo.lon_rad,
+            altitude_m: geo.alt_m,
+            density_kg_m3: air.density_kg_m3,
+            temperature_k: air.temperature_k,
             euler_lvlh_rad: [e_lvlh.roll, e_lvlh.pitch, e_lvlh.yaw],
             euler_j2000_rad: [e_ei.roll, e_ei.pitch, e_ei.yaw],
             w_body_rad_s: st.w_body_rad_s.into(),
@@ -457,5 +598,127 @@ impl Simulation {
             rows.push(self.outputs());
         }
         Ok(rows)
+    }
+}
+
+enum AirError {
+    /// Above the model's range: no air (reported once).
+    AboveModel(String),
+    Fatal(String),
+}
+
+/// Atmosphere at a J2000 position: density and temperature from the model at the geodetic
+/// point, and the co-rotating wind ω × r with ω along J2000 Z (as the reference's wind model).
+fn air_state(
+    atm: &Atmosphere,
+    time: &TimeModel,
+    t: f64,
+    r_j2000: &Vec3,
+    t_j2000_to_fixed: &Mat3,
+) -> Result<AirState, AirError> {
+    let g = fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000));
+    let wind = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(r_j2000);
+    match atm.evaluate(time.utc_j2000_s(t), g.lat_rad, g.lon_rad, g.alt_m) {
+        Ok(a) => Ok(AirState {
+            density_kg_m3: a.density,
+            temperature_k: a.temperature.unwrap_or(0.0),
+            wind_j2000_m_s: wind,
+        }),
+        Err(AtmosphereError::AltitudeOutOfRange { altitude_m, min_m, max_m }) if altitude_m > max_m => {
+            Err(AirError::AboveModel(format!(
+                "altitude {altitude_m:.0} m above the atmosphere model's range ({min_m:.0}–{max_m:.0} m): density 0 used there"
+            )))
+        }
+        Err(e) => Err(AirError::Fatal(format!("atmosphere at t = {t} s: {e}"))),
+    }
+}
+
+impl Models {
+    /// All models at (t, state) with the step's held quantities. `for_output` also fills the
+    /// Earth orientation and atmosphere of the evaluation when the derivative would not need
+    /// them.
+    fn evaluate(
+        &self,
+        t: f64,
+        state: &BodyState,
+        ctx: &mut StepContext,
+        scratch: &mut Scratch,
+        for_output: bool,
+    ) -> Evaluation {
+        let r = &state.r_j2000_m;
+        let mut ev = Evaluation::default();
+        let need_earth = self.earth_in_derivative
+            || for_output
+            || (self.continuous && self.atmosphere.is_some());
+        let earth = need_earth.then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut ctx.pn));
+        if let Some(e) = &earth {
+            ev.t_j2000_to_fixed = Some(e.t_j2000_to_fixed);
+            ev.gast_rad = e.gast_rad;
+        }
+        let mut gradient_fixed = None;
+        let mut grav = match (&mut scratch.harmonics, &earth) {
+            (Some(sh), Some(e)) => {
+                let tf = &e.t_j2000_to_fixed;
+                let rf = tf * r;
+                if self.gg_torque {
+                    let g = sh.evaluate_with_gradient(&rf);
+                    gradient_fixed = g.gradient;
+                    tf.transpose() * g.acceleration
+                } else {
+                    tf.transpose() * sh.acceleration(&rf)
+                }
+            }
+            _ => point_mass_gravity(r, self.mu),
+        };
+        if let Some(eph) = &self.ephemeris {
+            // Checked to cover the run at construction; TT stands in for TDB (see ephemeris).
+            if let Ok(sm) = eph.geocentric_sun_moon_j2000(self.time.tdb_j2000_s(t)) {
+                if self.sun {
+                    grav += third_body_accel(r, &sm.sun_pos_m, JEOD_GM_SUN_M3_S2);
+                }
+                if self.moon {
+                    grav += third_body_accel(r, &sm.moon_pos_m, JEOD_GM_MOON_M3_S2);
+                }
+            }
+        }
+        let t_body = state.t_j2000_to_body();
+        let mut force_j2000 = t_body.transpose() * ctx.force_body_n + ctx.force_j2000_n;
+        let air = match (&self.atmosphere, self.continuous, &earth) {
+            (Some(atm), true, Some(e)) => {
+                air_state(atm, &self.time, t, r, &e.t_j2000_to_fixed).ok()
+            }
+            (Some(_), false, _) => ctx.air,
+            _ => None,
+        };
+        if let (Some(a), Some(k)) = (&air, self.drag_cda_over_m) {
+            // Held density and wind of the step, current velocity (reference scheduling).
+            let v_rel = state.v_j2000_m_s - a.wind_j2000_m_s;
+            force_j2000 +=
+                drag_acceleration(a.density_kg_m3, &v_rel, k, 1.0, 1.0) * self.mp.mass_kg;
+        }
+        ev.air = air;
+        let mut torque = ctx.torque_body_nm;
+        if self.gg_torque {
+            torque += match (gradient_fixed, &earth) {
+                (Some(g), Some(e)) => {
+                    let tb_f = t_body * e.t_j2000_to_fixed.transpose();
+                    crate::gravity_torque::tensor_torque(
+                        &(tb_f * g * tb_f.transpose()),
+                        &self.mp.inertia_kg_m2,
+                    )
+                }
+                _ => crate::gravity_torque::spherical_earth_torque(
+                    &(t_body * r),
+                    self.mu,
+                    &self.mp.inertia_kg_m2,
+                ),
+            };
+        }
+        ev.loads = Loads {
+            grav_accel_j2000: grav,
+            nongrav_accel_j2000: force_j2000 / self.mp.mass_kg,
+            torque_body: torque,
+        };
+        ev
     }
 }
