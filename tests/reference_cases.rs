@@ -1,0 +1,264 @@
+//! Whole cases against independent references: the reference simulation's rows (6B, 9D, 10D),
+//! the linear gravity-gradient libration theory (10A, 10C), decoupling (9C vs 9A) and an
+//! adaptive high-order run (case 4 integration error).
+
+use sixdof::analytic::{libration_periods, orbital_period};
+use sixdof::attitude::t_j2000_to_lvlh;
+use sixdof::math::{Quat, Vec3};
+use sixdof::outputs::Outputs;
+use sixdof::refdata::{jeod, test_data_dir, RefRows};
+use sixdof::scenario::{self, IntegratorKind, Scenario};
+use sixdof::simulation::{DataDir, Simulation};
+use sixdof::verify::reference_errors;
+
+fn run(sc: &Scenario) -> Vec<Outputs> {
+    Simulation::new(sc, &DataDir::default_for_cli())
+        .unwrap()
+        .run(|_| {})
+        .unwrap()
+}
+
+fn rows(id: &str) -> RefRows {
+    RefRows::load(&test_data_dir().join(format!("RUN_{id}_state_rows.csv"))).unwrap()
+}
+
+fn max(v: &[f64]) -> f64 {
+    v.iter().cloned().fold(0.0, f64::max)
+}
+
+#[test]
+fn case_6b_matches_reference_trajectory_and_drag() {
+    let out = run(&scenario::case("6B").unwrap());
+    let reference = rows("6B");
+    let e = reference_errors(&out, &reference).unwrap();
+    assert_eq!(
+        e.time.len(),
+        reference.rows.len(),
+        "every reference row matched"
+    );
+    let dr = max(&e.position_m);
+    eprintln!(
+        "6B: {} rows, max |dr| = {dr:.3e} m, max |dv| = {:.3e} m/s",
+        e.time.len(),
+        max(&e.velocity_m_s)
+    );
+    assert!(dr < 0.1, "max |dr| {dr}");
+    // Drag acceleration (the rows' non-gravitational part) within 1 % at every row.
+    let times = reference.times().unwrap();
+    let mut worst: f64 = 0.0;
+    for (i, t) in times.iter().enumerate() {
+        let o = out.iter().find(|o| (o.time_s - t).abs() < 1e-6).unwrap();
+        let ours = Vec3::from(o.accel_j2000_m_s2) - Vec3::from(o.grav_j2000_m_s2);
+        let theirs = reference.vec3(i, jeod::NON_GRAV).unwrap();
+        let rel = (ours - theirs).norm() / theirs.norm();
+        worst = worst.max(rel);
+        assert!(rel < 0.01, "t = {t}: drag {ours} vs {theirs} ({rel:.2e})");
+    }
+    eprintln!("6B: drag acceleration max relative difference {worst:.3e}");
+}
+
+#[test]
+fn case_9d_matches_reference_rows() {
+    let out = run(&scenario::case("9D").unwrap());
+    let e = reference_errors(&out, &rows("9D")).unwrap();
+    let (dr, dw, da) = (max(&e.position_m), max(&e.rate_rad_s), max(&e.attitude_rad));
+    eprintln!(
+        "9D: {} rows, max |dr| = {dr:.3e} m, |dw| = {dw:.3e} rad/s, attitude {da:.3e} rad",
+        e.time.len()
+    );
+    assert!(dr < 1e-4, "max |dr| {dr}");
+    assert!(dw < 1e-9, "max |dw| {dw}");
+    assert!(da < 1e-6, "max attitude {da}");
+}
+
+#[test]
+fn case_10d_matches_reference_rows() {
+    let out = run(&scenario::case("10D").unwrap());
+    let e = reference_errors(&out, &rows("10D")).unwrap();
+    let (dw, da) = (max(&e.rate_rad_s), max(&e.attitude_rad));
+    eprintln!(
+        "10D: {} rows (to {} s), |dw| = {dw:.3e} rad/s, attitude {da:.3e} rad",
+        e.time.len(),
+        e.time.last().unwrap()
+    );
+    assert_eq!(*e.time.last().unwrap(), 28_800.0);
+    assert!(da < 0.01f64.to_radians(), "attitude {da}");
+    assert!(dw < 1e-7, "rate {dw}");
+}
+
+#[test]
+fn case_9c_rotation_equals_9a() {
+    // A force through the centre of mass must not torque: the rotational state of 9C (torque and
+    // force) equals 9A (torque only) at every row.
+    let a = run(&scenario::case("9A").unwrap());
+    let c = run(&scenario::case("9C").unwrap());
+    let mut dq: f64 = 0.0;
+    let mut dw: f64 = 0.0;
+    for (x, y) in a.iter().zip(&c) {
+        for k in 0..4 {
+            dq = dq.max((x.q_j2000_to_body[k] - y.q_j2000_to_body[k]).abs());
+        }
+        for k in 0..3 {
+            dw = dw.max((x.w_body_rad_s[k] - y.w_body_rad_s[k]).abs());
+        }
+    }
+    eprintln!("9C vs 9A: max |dq| = {dq:.1e}, max |dw| = {dw:.1e}");
+    assert!(dq <= 1e-15 && dw <= 1e-18, "dq {dq}, dw {dw}");
+    // ...while the force does move the orbit (≈ ½ a t² over the 1000 s burn: ~12 m).
+    let dr = (Vec3::from(a[40].r_j2000_m) - Vec3::from(c[40].r_j2000_m)).norm();
+    assert!(dr > 5.0, "force had no effect: {dr}");
+}
+
+/// In-plane and out-of-plane angles of the long (X) body axis relative to LVLH: the in-plane
+/// angle from the LVLH X axis toward Z (the pitch of the roll-pitch-yaw sequence when
+/// out-of-plane motion is small) and the out-of-plane angle toward LVLH Y.
+fn long_axis_angles(o: &Outputs) -> (f64, f64) {
+    let q = Quat::new(
+        o.q_j2000_to_body[0],
+        o.q_j2000_to_body[1],
+        o.q_j2000_to_body[2],
+        o.q_j2000_to_body[3],
+    );
+    let t_l = t_j2000_to_lvlh(&Vec3::from(o.r_j2000_m), &Vec3::from(o.v_j2000_m_s));
+    let x = t_l * q.to_transform().transpose() * Vec3::x();
+    ((-x.z).atan2(x.x), x.y.asin())
+}
+
+/// Mean period (from linearly interpolated zero crossings) and max amplitude of a signal.
+fn period_and_amplitude(t: &[f64], y: &[f64]) -> (f64, f64) {
+    let mut crossings = Vec::new();
+    for i in 1..y.len() {
+        if y[i - 1] == 0.0 || y[i - 1].signum() != y[i].signum() {
+            crossings.push(t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]));
+        }
+    }
+    let n = crossings.len();
+    assert!(n >= 4, "too few crossings: {n}");
+    let period = 2.0 * (crossings[n - 1] - crossings[0]) / (n - 1) as f64;
+    (period, y.iter().map(|v| v.abs()).fold(0.0, f64::max))
+}
+
+/// Linear pitch libration on a near-circular orbit, to first order in e: with α the long axis'
+/// angle from the radial direction, ν̈ ≈ −2 e n² sin M gives α̈ + 3σ n² α = 2 e n² sin M
+/// (σ = (Izz − Ixx)/Iyy), i.e. the book's free libration plus a forced term 2e/(3σ − 1)·sin M.
+/// Our in-plane deviation is −α. Returns the predicted deviation at the given times.
+fn pitch_theory(sc: &Scenario, t: &[f64], dev0: f64) -> Vec<f64> {
+    let mu = sc.earth.mu_m3_s2;
+    let (r0, v0) = (
+        Vec3::from(sc.orbit.position_j2000_m),
+        Vec3::from(sc.orbit.velocity_j2000_m_s),
+    );
+    let a = 1.0 / (2.0 / r0.norm() - v0.norm_squared() / mu);
+    let n = (mu / a.powi(3)).sqrt();
+    // Eccentricity and mean anomaly at epoch from e cos E = 1 − r/a, e sin E = r·v/√(μa).
+    let (ecos, esin) = (1.0 - r0.norm() / a, r0.dot(&v0) / (mu * a).sqrt());
+    let e = ecos.hypot(esin);
+    let big_e = esin.atan2(ecos);
+    let m0 = big_e - esin;
+    let i = sc.vehicle.inertia_kg_m2;
+    let sigma = (i[2][2] - i[0][0]) / i[1][1];
+    let w = n * (3.0 * sigma).sqrt();
+    let amp = 2.0 * e / (3.0 * sigma - 1.0);
+    let alpha0 = -dev0;
+    let c1 = alpha0 - amp * m0.sin();
+    let c2 = -amp * n * m0.cos() / w;
+    t.iter()
+        .map(|&t| -(c1 * (w * t).cos() + c2 * (w * t).sin() + amp * (m0 + n * t).sin()))
+        .collect()
+}
+
+fn check_libration(id: &str) {
+    let mut sc = scenario::case(id).unwrap();
+    sc.run.output_interval_s = 5.0;
+    let out = run(&sc);
+    let i = sc.vehicle.inertia_kg_m2;
+    let (r0, v0) = (
+        Vec3::from(sc.orbit.position_j2000_m),
+        Vec3::from(sc.orbit.velocity_j2000_m_s),
+    );
+    let t_orbit = orbital_period(&r0, &v0, sc.earth.mu_m3_s2);
+    let (p_pitch, p_oop) = libration_periods(t_orbit, i[0][0], i[1][1], i[2][2]);
+    let t: Vec<f64> = out.iter().map(|o| o.time_s).collect();
+    let (pitch, oop): (Vec<f64>, Vec<f64>) = out.iter().map(long_axis_angles).unzip();
+    // Pitch librates about the radial direction: in-plane angle 90° (long axis along −Z, up).
+    let pitch_dev: Vec<f64> = pitch
+        .iter()
+        .map(|p| p - std::f64::consts::FRAC_PI_2)
+        .collect();
+    let theory = pitch_theory(&sc, &t, pitch_dev[0]);
+    let (pp, pa) = period_and_amplitude(&t, &pitch_dev);
+    let (_, ta) = period_and_amplitude(&t, &theory);
+    let (op, oa) = period_and_amplitude(&t, &oop);
+    eprintln!(
+        "{id}: pitch period {pp:.1} s (theory {p_pitch:.1}), amplitude {:.4}° (theory with e-forcing {:.4}°); out-of-plane period {op:.1} s (theory {p_oop:.1}), amplitude {:.4}° (1°)",
+        pa.to_degrees(),
+        ta.to_degrees(),
+        oa.to_degrees()
+    );
+    assert!(
+        (pp / p_pitch - 1.0).abs() < 0.01,
+        "{id}: pitch period {pp} vs {p_pitch}"
+    );
+    assert!(
+        (pa / ta - 1.0).abs() < 0.01,
+        "{id}: pitch amplitude {} vs {}",
+        pa.to_degrees(),
+        ta.to_degrees()
+    );
+    assert!(
+        (op / p_oop - 1.0).abs() < 0.01,
+        "{id}: out-of-plane period {op} vs {p_oop}"
+    );
+    // The out-of-plane amplitude of the book's initial state comes out 1.3 % above 1°: the
+    // 5° in-plane libration modulates the out-of-plane stiffness, a second-order coupling
+    // (α² ≈ 0.8 %) outside the linear theory. The bound here only guards that coupling's size;
+    // the linear theory itself is checked to 1 % below with the in-plane libration removed.
+    assert!(
+        (oa.to_degrees() - 1.0).abs() < 0.02,
+        "{id}: out-of-plane amplitude {}",
+        oa.to_degrees()
+    );
+    let mut uncoupled = sc.clone();
+    uncoupled.attitude.pitch_deg = 90.0;
+    let out = run(&uncoupled);
+    let t: Vec<f64> = out.iter().map(|o| o.time_s).collect();
+    let oop: Vec<f64> = out.iter().map(|o| long_axis_angles(o).1).collect();
+    let (op, oa) = period_and_amplitude(&t, &oop);
+    eprintln!("{id} (pitch 90°, no in-plane libration): out-of-plane period {op:.1} s (theory {p_oop:.1}), amplitude {:.5}°", oa.to_degrees());
+    assert!(
+        (op / p_oop - 1.0).abs() < 0.01,
+        "{id}: uncoupled out-of-plane period {op} vs {p_oop}"
+    );
+    assert!(
+        (oa.to_degrees() - 1.0).abs() < 0.01,
+        "{id}: uncoupled out-of-plane amplitude {}",
+        oa.to_degrees()
+    );
+}
+
+#[test]
+fn case_10a_libration_matches_linear_theory() {
+    check_libration("10A");
+}
+
+#[test]
+fn case_10c_libration_matches_linear_theory() {
+    check_libration("10C");
+}
+
+#[test]
+fn case_4_integration_error_against_adaptive_run() {
+    let sc = scenario::case("4").unwrap();
+    let rk4 = run(&sc);
+    let mut bs = sc.clone();
+    bs.integrator.kind = IntegratorKind::BulirschStoer;
+    bs.integrator.rel_tol = 1e-14;
+    let reference = run(&bs);
+    let dr = rk4
+        .iter()
+        .zip(&reference)
+        .map(|(a, b)| (Vec3::from(a.r_j2000_m) - Vec3::from(b.r_j2000_m)).norm())
+        .fold(0.0, f64::max);
+    eprintln!("4: RK4 (32 Hz) vs Bulirsch-Stoer (rtol 1e-14): max |dr| = {dr:.3e} m");
+    assert!(dr < 1e-4, "{dr}");
+}
