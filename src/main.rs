@@ -61,6 +61,18 @@ struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Run through this FMU (FMI 2.0 co-simulation, e.g. target/fmu/SixDof.fmu) with the Rust
+    /// master instead of the in-process library.
+    #[arg(long)]
+    fmu: Option<PathBuf>,
+    /// With --fmu: let the FMU apply the scenario's scheduled loads itself (default: the
+    /// master applies them through the FMU inputs).
+    #[arg(long, requires = "fmu")]
+    fmu_internal_loads: bool,
+    /// With --fmu: communication step, s (default: the output interval, or its largest
+    /// divisor that lands on the load switch times).
+    #[arg(long, requires = "fmu")]
+    comm_step: Option<f64>,
 }
 
 #[derive(clap::Args)]
@@ -114,6 +126,9 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     let file = std::fs::File::create(&args.out)
         .with_context(|| format!("cannot write {}", args.out.display()))?;
     let w = std::io::BufWriter::new(file);
+    if let Some(fmu) = &args.fmu {
+        return run_through_fmu(&args, fmu, w);
+    }
     if sc.constants_only {
         sixdof::verify::write_constants_csv(w, &sc)
             .with_context(|| format!("writing {}", args.out.display()))?;
@@ -128,6 +143,38 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
         .with_context(|| format!("writing {}", args.out.display()))?;
     if !args.quiet {
         eprintln!("wrote {} rows to {}", rows.len(), args.out.display());
+    }
+    Ok(())
+}
+
+/// `run --fmu`: the case or scenario file through the packaged FMU with the Rust master.
+fn run_through_fmu(args: &RunArgs, fmu: &std::path::Path, w: impl std::io::Write) -> Result<()> {
+    use sixdof::fmu_master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
+    if args.integrator.is_some() {
+        bail!("--integrator cannot be combined with --fmu (the FMU has no integrator parameter)");
+    }
+    let source = match (&args.case, &args.scenario) {
+        (Some(c), _) => ScenarioSource::Case(c.clone()),
+        (None, Some(p)) => ScenarioSource::File(p.clone()),
+        (None, None) => bail!("--case or --scenario is required"),
+    };
+    let opts = FmuRunOptions {
+        comm_step: args.comm_step,
+        loads_through_inputs: !args.fmu_internal_loads,
+        integration_step: args.step,
+        duration: args.duration,
+    };
+    let rows = run_case_through_fmu(fmu, &source, &opts)
+        .with_context(|| format!("running through the FMU {}", fmu.display()))?;
+    sixdof::outputs::write_csv(w, &rows)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    if !args.quiet {
+        eprintln!(
+            "wrote {} rows to {} (through {})",
+            rows.len(),
+            args.out.display(),
+            fmu.display()
+        );
     }
     Ok(())
 }

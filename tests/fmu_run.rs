@@ -1,0 +1,120 @@
+//! The packaged FMU, driven by the Rust master, reproduces the in-process library run bit for
+//! bit at every output row: case 2 (8 h), and the cases with scheduled loads (9A–9D, 6C, 6D)
+//! with the loads applied through the FMU inputs by the master, compared with the library's
+//! internal schedule.
+
+mod fmu_common;
+
+use sixdof::fmu_master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
+use sixdof::outputs::{Outputs, COLUMNS};
+use sixdof::scenario;
+use sixdof::simulation::{DataDir, Simulation};
+
+fn library_rows(case: &str) -> Vec<Outputs> {
+    let sc = scenario::case(case).unwrap();
+    let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+    sim.run(|_| {}).unwrap()
+}
+
+/// Bitwise equality of every column of every row (NaN equals NaN of the same bits).
+fn assert_bit_identical(case: &str, fmu: &[Outputs], lib: &[Outputs]) {
+    assert_eq!(fmu.len(), lib.len(), "case {case}: row count");
+    for (k, (a, b)) in fmu.iter().zip(lib).enumerate() {
+        for c in COLUMNS {
+            let (x, y) = ((c.get)(a), (c.get)(b));
+            assert!(
+                x.to_bits() == y.to_bits(),
+                "case {case}, row {k} (t = {} s), column {}: FMU {x:e} vs library {y:e}",
+                b.time_s,
+                c.name
+            );
+        }
+    }
+}
+
+fn through_fmu(case: &str, loads_through_inputs: bool, comm: Option<f64>) -> Vec<Outputs> {
+    run_case_through_fmu(
+        fmu_common::fmu_path(),
+        &ScenarioSource::Case(case.into()),
+        &FmuRunOptions {
+            comm_step: comm,
+            loads_through_inputs,
+            ..Default::default()
+        },
+    )
+    .unwrap_or_else(|e| panic!("case {case} through the FMU: {e:#}"))
+}
+
+#[test]
+fn case_2_full_8_hours_is_bit_identical() {
+    let lib = library_rows("2");
+    assert_eq!(lib.len(), 481);
+    let fmu = through_fmu("2", false, Some(60.0));
+    assert_bit_identical("2", &fmu, &lib);
+}
+
+#[test]
+fn case_2_with_small_communication_steps_is_bit_identical() {
+    // 1.5 s = 48 integration steps: the sub-stepping does not change the trajectory.
+    let lib = library_rows("2");
+    let fmu = through_fmu("2", false, Some(1.5));
+    assert_bit_identical("2", &fmu, &lib);
+}
+
+#[test]
+fn scheduled_loads_through_inputs_are_bit_identical() {
+    for case in ["9A", "9B", "9C", "9D", "6C", "6D"] {
+        let lib = library_rows(case);
+        // 1 s lands on every switch time (1000, 1048, 1093, 2000 s).
+        let fmu = through_fmu(case, true, Some(1.0));
+        assert_bit_identical(case, &fmu, &lib);
+    }
+}
+
+#[test]
+fn scheduled_loads_with_the_chosen_step_and_internally_are_bit_identical() {
+    for case in ["9D", "6C"] {
+        let lib = library_rows(case);
+        assert_bit_identical(case, &through_fmu(case, true, None), &lib);
+        assert_bit_identical(case, &through_fmu(case, false, None), &lib);
+    }
+}
+
+#[test]
+fn instances_in_parallel_threads_are_independent() {
+    let cases = ["2", "9D", "6C", "6D"];
+    let handles: Vec<_> = cases
+        .iter()
+        .map(|c| {
+            let c = c.to_string();
+            std::thread::spawn(move || (c.clone(), through_fmu(&c, true, None)))
+        })
+        .collect();
+    for h in handles {
+        let (case, rows) = h.join().unwrap();
+        assert_bit_identical(&case, &rows, &library_rows(&case));
+    }
+}
+
+#[test]
+fn scenario_file_parameter_runs_the_file() {
+    let dir = std::env::temp_dir().join(format!("sixdof-fmu-run-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut sc = scenario::case("9C").unwrap();
+    sc.run.duration_s = 3000.0;
+    let path = dir.join("short-9C.toml");
+    std::fs::write(&path, sc.to_toml()).unwrap();
+    let fmu = run_case_through_fmu(
+        fmu_common::fmu_path(),
+        &ScenarioSource::File(path.clone()),
+        &FmuRunOptions::default(),
+    )
+    .unwrap();
+    let lib = Simulation::new(&sc, &DataDir::default_for_cli())
+        .unwrap()
+        .run(|_| {})
+        .unwrap();
+    assert_eq!(lib.len(), 51);
+    assert_bit_identical("short 9C file", &fmu, &lib);
+    std::fs::remove_dir_all(&dir).ok();
+}
