@@ -118,3 +118,27 @@ fn scenario_file_parameter_runs_the_file() {
     assert_bit_identical("short 9C file", &fmu, &lib);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn model_rich_cases_for_an_hour_are_bit_identical() {
+    // Harmonics (3B), third bodies (7D), atmosphere and drag (6B), everything (FULL): the
+    // models read their data files from the FMU's resources/.
+    for case in ["3B", "6B", "7D", "FULL"] {
+        let mut sc = scenario::case(case).unwrap();
+        sc.run.duration_s = 3600.0;
+        let lib = Simulation::new(&sc, &DataDir::default_for_cli())
+            .unwrap()
+            .run(|_| {})
+            .unwrap();
+        let fmu = run_case_through_fmu(
+            fmu_common::fmu_path(),
+            &ScenarioSource::Case(case.into()),
+            &FmuRunOptions {
+                duration: Some(3600.0),
+                ..Default::default()
+            },
+        )
+        .unwrap_or_else(|e| panic!("case {case} through the FMU: {e:#}"));
+        assert_bit_identical(case, &fmu, &lib);
+    }
+}

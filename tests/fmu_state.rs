@@ -106,3 +106,21 @@ fn state_before_initialization_restores_the_parameters() {
     inst.get_string(&[vr("case")], &mut s).unwrap();
     assert_eq!(s[0].to_str().unwrap(), "9D");
 }
+
+#[test]
+fn state_round_trips_with_every_model_on() {
+    // FULL: harmonics, Sun/Moon, atmosphere, drag, Earth orientation with its 60 s cache.
+    // Get/set and serialize/deserialize at a point that is not on the 60 s grid.
+    let mut a = initialized("state-full-a", "FULL");
+    run(&mut a, 0.0, 15.0, 5);
+    let st = a.get_fmu_state().unwrap();
+    let bytes = a.serialize_fmu_state(&st).unwrap();
+    let first = run(&mut a, 75.0, 15.0, 20);
+    a.set_fmu_state(&st).ok().unwrap();
+    assert_eq!(run(&mut a, 75.0, 15.0, 20), first, "get/set");
+    drop(a);
+    let mut b = fmu().instantiate("state-full-b", false).unwrap();
+    let st_b = b.deserialize_fmu_state(&bytes).unwrap();
+    b.set_fmu_state(&st_b).ok().unwrap();
+    assert_eq!(run(&mut b, 75.0, 15.0, 20), first, "serialize/deserialize");
+}
