@@ -13,13 +13,13 @@ use crate::dynamics::{
     inertia_matrix, point_mass_gravity, semi_major_axis, state_derivative, BodyState, Loads,
     MassProperties, StateVec, STATE_LEN,
 };
-use crate::ephemeris::Ephemeris;
+use crate::ephemeris::{Ephemeris, SunMoon};
 use crate::geodetic::fixed_to_geodetic;
 use crate::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::integrator::{rk4_step, BulirschStoer};
 use crate::math::{Mat3, Quat, Vec3};
 use crate::outputs::Outputs;
-use crate::rnp::{EarthOrientation, PnCache, RnpMode};
+use crate::rnp::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
 use crate::scenario::{
     AtmosphereModelKind, GravityModelKind, IntegratorKind, LoadFrame, LoadKind, Scenario,
     ScenarioError, Scheduling,
@@ -138,6 +138,19 @@ struct Models {
 #[derive(Debug, Clone)]
 struct Scratch {
     harmonics: Option<SphericalHarmonicGravity>,
+    /// Time-only quantities of the last two distinct derivative times. RK4 evaluates at three
+    /// distinct times per step (t, t + h/2 twice, t + h = the next step's t), so this halves
+    /// the Earth-rotation and ephemeris work without changing a bit of the result.
+    time_memo: [Option<TimeMemo>; 2],
+    memo_next: usize,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct TimeMemo {
+    t: f64,
+    pn_epoch: f64,
+    earth: Option<EarthAttitude>,
+    sun_moon: Option<SunMoon>,
 }
 
 #[derive(Debug, Clone)]
@@ -277,7 +290,11 @@ impl Simulation {
             h: sc.integrator.step_s,
             scenario: sc,
             models,
-            scratch: Scratch { harmonics },
+            scratch: Scratch {
+                harmonics,
+                time_memo: [None; 2],
+                memo_next: 0,
+            },
             state,
             t: 0.0,
             step_index: 0,
@@ -650,7 +667,39 @@ impl Models {
         let need_earth = self.earth_in_derivative
             || for_output
             || (self.continuous && self.atmosphere.is_some());
-        let earth = need_earth.then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut ctx.pn));
+        // Precession–nutation epoch of this call: the memo is valid across steps within it.
+        let pn_epoch = self.earth.pn_epoch_t_sim(ctx.t_step);
+        let memo = scratch
+            .time_memo
+            .iter()
+            .flatten()
+            .find(|m| m.t == t && m.pn_epoch == pn_epoch && m.earth.is_some() >= need_earth)
+            .copied();
+        let memo = match memo {
+            Some(m) => m,
+            None => {
+                let m = TimeMemo {
+                    t,
+                    pn_epoch,
+                    earth: need_earth
+                        .then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut ctx.pn)),
+                    // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
+                    sun_moon: self.ephemeris.as_ref().map(|eph| {
+                        eph.geocentric_sun_moon_j2000(self.time.tdb_j2000_s(t))
+                            .unwrap_or(SunMoon {
+                                sun_pos_m: Vec3::repeat(f64::NAN),
+                                sun_vel_m_s: Vec3::repeat(f64::NAN),
+                                moon_pos_m: Vec3::repeat(f64::NAN),
+                                moon_vel_m_s: Vec3::repeat(f64::NAN),
+                            })
+                    }),
+                };
+                scratch.time_memo[scratch.memo_next] = Some(m);
+                scratch.memo_next = 1 - scratch.memo_next;
+                m
+            }
+        };
+        let earth = if need_earth { memo.earth } else { None };
         if let Some(e) = &earth {
             ev.t_j2000_to_fixed = Some(e.t_j2000_to_fixed);
             ev.gast_rad = e.gast_rad;
@@ -670,15 +719,13 @@ impl Models {
             }
             _ => point_mass_gravity(r, self.mu),
         };
-        if let Some(eph) = &self.ephemeris {
-            // Checked to cover the run at construction; TT stands in for TDB (see ephemeris).
-            if let Ok(sm) = eph.geocentric_sun_moon_j2000(self.time.tdb_j2000_s(t)) {
-                if self.sun {
-                    grav += third_body_accel(r, &sm.sun_pos_m, JEOD_GM_SUN_M3_S2);
-                }
-                if self.moon {
-                    grav += third_body_accel(r, &sm.moon_pos_m, JEOD_GM_MOON_M3_S2);
-                }
+        // TT stands in for TDB (see the ephemeris module for the size of that approximation).
+        if let Some(sm) = &memo.sun_moon {
+            if self.sun {
+                grav += third_body_accel(r, &sm.sun_pos_m, JEOD_GM_SUN_M3_S2);
+            }
+            if self.moon {
+                grav += third_body_accel(r, &sm.moon_pos_m, JEOD_GM_MOON_M3_S2);
             }
         }
         let t_body = state.t_j2000_to_body();
