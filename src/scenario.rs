@@ -515,7 +515,8 @@ impl Scenario {
                 )));
             }
         }
-        if !(self.earth.mu_m3_s2 > 0.0) || !(self.earth.rnp_interval_s > 0.0) {
+        let positive = |x: f64| x.is_finite() && x > 0.0;
+        if !positive(self.earth.mu_m3_s2) || !positive(self.earth.rnp_interval_s) {
             return Err(bad(
                 "earth.mu_m3_s2 and earth.rnp_interval_s must be > 0".into()
             ));
