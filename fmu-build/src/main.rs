@@ -1,10 +1,12 @@
-//! `cargo run --release -p fmu-build [-- --update-model-description] [--model-description-only]`
+//! `cargo run --release -p fmu-build [-- --update-model-description] [--model-description-only] [--keep-debug]`
 //!
 //! Builds the `sixdof` cdylib (`cargo build --release --lib -p sixdof`) and writes
 //! `target/fmu/SixDof.fmu`. The model description packaged is generated from the variable
 //! table (`sixdof::variables`); the checked-in copy `modelDescription/modelDescription.xml`
 //! is compared with it (a warning here, a test failure in `cargo test`) and rewritten with
 //! `--update-model-description`. `--model-description-only` skips the build and the FMU.
+//! The packaged library has its debug information stripped (`objcopy --strip-debug`, when
+//! binutils is installed) unless `--keep-debug` is given.
 
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
@@ -29,9 +31,11 @@ fn run() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut update = false;
     let mut md_only = false;
+    let mut keep_debug = false;
     for a in &args {
         match a.as_str() {
             "--update-model-description" => update = true,
+            "--keep-debug" => keep_debug = true,
             "--model-description-only" => {
                 md_only = true;
                 update = true;
@@ -84,15 +88,43 @@ fn run() -> Result<()> {
         std::env::consts::DLL_SUFFIX
     ));
     let out = target.join("fmu").join("SixDof.fmu");
-    fmu_build::package(
+    let lib = if keep_debug {
+        lib
+    } else {
+        strip_debug(&lib, &target.join("fmu"))
+    };
+    let packaged = fmu_build::package(
         &fmu_build::PackageInputs {
-            shared_library: lib,
+            shared_library: lib.clone(),
             data_dir: root.join("data"),
             cases_dir: root.join("cases"),
             model_description: xml,
         },
         &out,
-    )?;
+    );
+    if lib.starts_with(target.join("fmu")) {
+        let _ = std::fs::remove_file(&lib);
+    }
+    packaged?;
     println!("{}", out.display());
     Ok(())
+}
+
+/// A copy of the library without debug information, or the library itself when objcopy is
+/// not available.
+fn strip_debug(lib: &Path, dir: &Path) -> PathBuf {
+    let _ = std::fs::create_dir_all(dir);
+    let stripped = dir.join(format!("SixDof-stripped-{}.so", std::process::id()));
+    match Command::new("objcopy")
+        .arg("--strip-debug")
+        .arg(lib)
+        .arg(&stripped)
+        .status()
+    {
+        Ok(s) if s.success() => stripped,
+        _ => {
+            eprintln!("fmu-build: objcopy not available: packaging the library with its debug information");
+            lib.to_path_buf()
+        }
+    }
 }

@@ -817,6 +817,31 @@ const _: [(); 0] = {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::sync::{Arc, Mutex};
+
+    #[test]
+    fn a_panic_is_caught_logged_and_returned_as_error() {
+        let log = Arc::new(Mutex::new(Vec::<String>::new()));
+        let log2 = Arc::clone(&log);
+        let sink: instance::LogSink =
+            Box::new(move |_, _, m: &str| log2.lock().unwrap().push(m.to_string()));
+        let inst = Box::into_raw(Box::new(Instance::new(
+            "p",
+            DataDir(".".into()),
+            false,
+            sink,
+        )));
+        let s = unsafe { call(inst as fmi2Component, "fmi2DoStep", |_| panic!("boom")) };
+        assert_eq!(s, ERROR);
+        let m = log.lock().unwrap().clone();
+        assert!(
+            m.iter()
+                .any(|x| x.starts_with("fmi2DoStep: internal error (panic: boom)")),
+            "{m:?}"
+        );
+        assert_eq!(unsafe { (*inst).phase }, Phase::Error);
+        unsafe { fmi2FreeInstance(inst as fmi2Component) };
+    }
 
     #[test]
     fn resource_uris() {
