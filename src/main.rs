@@ -73,6 +73,10 @@ struct RunArgs {
     /// divisor that lands on the load switch times).
     #[arg(long, requires = "fmu")]
     comm_step: Option<f64>,
+    /// Compare the run with this CSV (same column names as the output, rows matched on time)
+    /// and print the max error per column group.
+    #[arg(long)]
+    compare: Option<PathBuf>,
 }
 
 #[derive(clap::Args)]
@@ -80,9 +84,19 @@ struct VerifyArgs {
     /// Verify one case only.
     #[arg(long)]
     case: Option<String>,
-    /// Output folder for the report.
+    /// Output folder for the report (report.html).
     #[arg(long, default_value = "target/verify")]
     out: PathBuf,
+    /// The packaged FMU to run the cases through. Default: target/fmu/SixDof.fmu, built with
+    /// `cargo run --release -p fmu-build` when missing or older than the cdylib.
+    #[arg(long)]
+    fmu: Option<PathBuf>,
+    /// Worker threads (default: the available cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
 }
 
 fn load_scenario(case: &Option<String>, file: &Option<PathBuf>) -> Result<Scenario> {
@@ -126,8 +140,23 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     let file = std::fs::File::create(&args.out)
         .with_context(|| format!("cannot write {}", args.out.display()))?;
     let w = std::io::BufWriter::new(file);
+    // Read the comparison file before the run, too.
+    let reference = match &args.compare {
+        Some(p) => Some(
+            sixdof::refdata::RefRows::load(p)
+                .with_context(|| format!("cannot read the comparison file {}", p.display()))?,
+        ),
+        None => None,
+    };
     if let Some(fmu) = &args.fmu {
-        return run_through_fmu(&args, fmu, w);
+        let rows = run_through_fmu(&args, fmu, w)?;
+        return compare_with(&args, reference.as_ref(), &rows);
+    }
+    if sc.constants_only && reference.is_some() {
+        bail!(
+            "--compare: case '{}' logs constants only; it has no output rows to compare",
+            sc.name
+        );
     }
     if sc.constants_only {
         sixdof::verify::write_constants_csv(w, &sc)
@@ -139,16 +168,44 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     pb.set_prefix(format!("case {}", sc.name));
     let rows = sim.run(|t| pb.set_position(t as u64))?;
     pb.finish_and_clear();
+    for w in sim.warnings() {
+        eprintln!("sixdof: warning: case {}: {w}", sc.name);
+    }
     sixdof::outputs::write_csv(w, &rows)
         .with_context(|| format!("writing {}", args.out.display()))?;
     if !args.quiet {
         eprintln!("wrote {} rows to {}", rows.len(), args.out.display());
     }
+    compare_with(&args, reference.as_ref(), &rows)
+}
+
+/// `run --compare FILE`: max errors per column group against the reference CSV.
+fn compare_with(
+    args: &RunArgs,
+    reference: Option<&sixdof::refdata::RefRows>,
+    rows: &[sixdof::outputs::Outputs],
+) -> Result<()> {
+    use sixdof::verify::compare::{compare_tables, format_comparison, table_from_outputs};
+    let (Some(reference), Some(path)) = (reference, &args.compare) else {
+        return Ok(());
+    };
+    let c = compare_tables(&table_from_outputs(rows), reference).map_err(anyhow::Error::msg)?;
+    print!("{}", format_comparison(&c, &path.display().to_string()));
+    if c.matched == 0 {
+        bail!(
+            "--compare: no row of {} has a time of the run",
+            path.display()
+        );
+    }
     Ok(())
 }
 
 /// `run --fmu`: the case or scenario file through the packaged FMU with the Rust master.
-fn run_through_fmu(args: &RunArgs, fmu: &std::path::Path, w: impl std::io::Write) -> Result<()> {
+fn run_through_fmu(
+    args: &RunArgs,
+    fmu: &std::path::Path,
+    w: impl std::io::Write,
+) -> Result<Vec<sixdof::outputs::Outputs>> {
     use sixdof::fmu_master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
     if args.integrator.is_some() {
         bail!("--integrator cannot be combined with --fmu (the FMU has no integrator parameter)");
@@ -176,7 +233,7 @@ fn run_through_fmu(args: &RunArgs, fmu: &std::path::Path, w: impl std::io::Write
             fmu.display()
         );
     }
-    Ok(())
+    Ok(rows)
 }
 
 fn main() {
@@ -217,27 +274,70 @@ fn main() {
 }
 
 fn verify(args: VerifyArgs, data: &DataDir) -> Result<()> {
+    use sixdof::verify::{self, Runner, VerifyOptions};
     let ids: Vec<String> = match &args.case {
         Some(c) => {
-            scenario::case(c)?;
-            vec![c.clone()]
+            let sc = scenario::case(c)?;
+            vec![sc.name]
         }
         None => scenario::CASES.iter().map(|(n, _)| n.to_string()).collect(),
     };
-    let pb = progress_bar(ids.len() as f64, false);
-    pb.set_prefix("verify");
-    let mut results = Vec::new();
-    for id in &ids {
-        pb.set_message(id.clone());
-        results.push(sixdof::verify::verify_case(id, data));
-        pb.inc(1);
-    }
-    pb.finish_and_clear();
-    let failed = sixdof::verify::print_table(&results);
+    let start = std::time::Instant::now();
+    let fmu = verify::fmu::find_or_build(args.fmu.as_deref(), &mut |m| {
+        if !args.quiet {
+            eprintln!("verify: {m}")
+        }
+    })
+    .context("no FMU to verify")?;
+    // The report folder before the runs: an unwritable folder fails now, not after them.
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
-    if failed > 0 {
-        bail!("{failed} check(s) failed");
+    let opts = VerifyOptions {
+        runner: Runner::Fmu(fmu.clone()),
+        data: data.clone(),
+        max_duration_s: None,
+    };
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let pb = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(ids.len() as u64)
+    };
+    pb.set_style(
+        ProgressStyle::with_template(
+            "verify [{bar:30}] {pos}/{len} cases  {elapsed_precise}  {msg}",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    pb.enable_steady_tick(std::time::Duration::from_millis(250));
+    let results = verify::verify_all(&ids, &opts, threads, &|m, done| {
+        if done {
+            pb.inc(1);
+        } else {
+            pb.set_message(m.to_string());
+        }
+    });
+    pb.finish_and_clear();
+    let summary = verify::print_table(&results);
+    let secs = start.elapsed().as_secs_f64();
+    let header = format!(
+        "sixdof {} — {} case(s) run through {} with the Rust master; adaptive references in-process; {secs:.1} s on {threads} thread(s)",
+        env!("CARGO_PKG_VERSION"),
+        ids.len(),
+        fmu.display()
+    );
+    let report = verify::report::write_report(&results, &header, &args.out)
+        .with_context(|| format!("cannot write the report in {}", args.out.display()))?;
+    println!("report: {} ({secs:.1} s)", report.display());
+    if !summary.ok() {
+        bail!(
+            "{} check(s) failed, {} case(s) not run (known reference-data discrepancies excluded)",
+            summary.fail,
+            summary.not_run
+        );
     }
     Ok(())
 }

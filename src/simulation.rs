@@ -166,7 +166,13 @@ pub struct Simulation {
     adaptive: Option<(BulirschStoer, f64)>,
     pn_memo: PnCache,
     warnings: Vec<String>,
+    warned: Vec<WarningKind>,
     pub inputs: ExternalInputs,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum WarningKind {
+    AboveAtmosphere,
 }
 
 impl Simulation {
@@ -301,6 +307,7 @@ impl Simulation {
             adaptive,
             pn_memo: PnCache::default(),
             warnings: Vec::new(),
+            warned: Vec::new(),
             inputs: ExternalInputs::default(),
         };
         // Evaluate once at t = 0 so a model that cannot run here fails now, not mid-run.
@@ -335,8 +342,11 @@ impl Simulation {
         &self.warnings
     }
 
-    fn warn_once(&mut self, w: String) {
-        if !self.warnings.contains(&w) {
+    /// Records a warning the first time its kind occurs (later occurrences are dropped, so a
+    /// long excursion costs one message, not one per step).
+    fn warn_once(&mut self, kind: WarningKind, w: String) {
+        if !self.warned.contains(&kind) {
+            self.warned.push(kind);
             self.warnings.push(w);
         }
     }
@@ -345,34 +355,50 @@ impl Simulation {
     /// (on at the first step at or after start, off from the first step at or after end) plus
     /// the external inputs, precession–nutation, and the step-start atmosphere.
     pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
+        let mut memo = std::mem::take(&mut self.pn_memo);
+        let res = self.context_with(t, &mut memo);
+        self.pn_memo = memo;
+        let (ctx, warning) = res?;
+        if let Some(w) = warning {
+            self.warn_once(WarningKind::AboveAtmosphere, w);
+        }
+        Ok(ctx)
+    }
+
+    /// [`Self::step_context`] without side effects on the simulation: the precession–nutation
+    /// memo is the caller's, and a warning is returned rather than recorded.
+    fn context_with(
+        &self,
+        t: f64,
+        pn_memo: &mut PnCache,
+    ) -> Result<(StepContext, Option<String>), SimError> {
         let mut ctx = self.loads_context(t);
         // The memo survives across steps, so the nutation series runs once per 60 s.
-        let earth = self.models.earth.evaluate_in_step(t, t, &mut self.pn_memo);
-        ctx.pn = self.pn_memo.clone();
-        if let Some(atm) = &self.models.atmosphere {
-            if !self.models.continuous {
-                match air_state(
-                    atm,
-                    &self.models.time,
-                    t,
-                    &self.state.r_j2000_m,
-                    &earth.t_j2000_to_fixed,
-                ) {
-                    Ok(a) => ctx.air = Some(a),
-                    Err(AirError::AboveModel(w)) => {
-                        self.warn_once(w);
-                        ctx.air = Some(AirState::default());
-                    }
-                    Err(AirError::Fatal(m)) => {
-                        return Err(SimError::Data {
-                            scenario: self.scenario.name.clone(),
-                            message: m,
-                        })
-                    }
+        let earth = self.models.earth.evaluate_in_step(t, t, pn_memo);
+        ctx.pn = pn_memo.clone();
+        let mut warning = None;
+        if let (Some(atm), false) = (&self.models.atmosphere, self.models.continuous) {
+            match air_state(
+                atm,
+                &self.models.time,
+                t,
+                &self.state.r_j2000_m,
+                &earth.t_j2000_to_fixed,
+            ) {
+                Ok(a) => ctx.air = Some(a),
+                Err(AirError::AboveModel(w)) => {
+                    warning = Some(w);
+                    ctx.air = Some(AirState::default());
+                }
+                Err(AirError::Fatal(m)) => {
+                    return Err(SimError::Data {
+                        scenario: self.scenario.name.clone(),
+                        message: m,
+                    })
                 }
             }
         }
-        Ok(ctx)
+        Ok((ctx, warning))
     }
 
     fn loads_context(&self, t: f64) -> StepContext {
@@ -555,9 +581,9 @@ impl Simulation {
     /// step from it, so the accelerations are the derivative at this state).
     pub fn outputs(&self) -> Outputs {
         let st = &self.state;
-        let mut probe = self.clone();
-        let mut ctx = match probe.step_context(self.t) {
-            Ok(c) => c,
+        let mut memo = self.pn_memo.clone();
+        let mut ctx = match self.context_with(self.t, &mut memo) {
+            Ok((c, _)) => c,
             Err(_) => self.loads_context(self.t),
         };
         let mut scratch = self.scratch.clone();
@@ -643,7 +669,7 @@ fn air_state(
         }),
         Err(AtmosphereError::AltitudeOutOfRange { altitude_m, min_m, max_m }) if altitude_m > max_m => {
             Err(AirError::AboveModel(format!(
-                "altitude {altitude_m:.0} m above the atmosphere model's range ({min_m:.0}–{max_m:.0} m): density 0 used there"
+                "t = {t} s: altitude {altitude_m:.0} m above the atmosphere model's range ({min_m:.0}–{max_m:.0} m): density 0 used above it (reported once)"
             )))
         }
         Err(e) => Err(AirError::Fatal(format!("atmosphere at t = {t} s: {e}"))),
@@ -767,5 +793,59 @@ impl Models {
             torque_body: torque,
         };
         ev
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn altitude_above_the_atmosphere_model_is_reported_once() {
+        // 6B's vehicle and atmosphere on an orbit reaching ~3 000 km, above MET's 2 500 km.
+        let mut sc = crate::scenario::case("6B").unwrap();
+        sc.orbit.velocity_j2000_m_s = [140.0, -8_100.0, 1_570.0];
+        sc.run.duration_s = 3_600.0;
+        let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+        let rows = sim.run(|_| {}).unwrap();
+        let high = rows.iter().filter(|o| o.altitude_m > 2.5e6).count();
+        assert!(high > 0, "orbit never leaves the model range");
+        assert_eq!(sim.warnings().len(), 1, "{:?}", sim.warnings());
+        assert!(sim.warnings()[0].contains("above the atmosphere model's range"));
+        assert!(rows
+            .iter()
+            .filter(|o| o.altitude_m > 2.5e6)
+            .all(|o| o.density_kg_m3 == 0.0));
+    }
+
+    #[test]
+    fn unavailable_model_is_named() {
+        let mut sc = crate::scenario::case("2").unwrap();
+        sc.earth.polar_motion = true;
+        let err = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap_err();
+        assert!(err.to_string().contains("model 'polar motion"), "{err}");
+    }
+
+    #[test]
+    fn missing_data_file_names_the_file() {
+        let sc = crate::scenario::case("3B").unwrap();
+        let err = Simulation::new(&sc, &DataDir(PathBuf::from("/nonexistent"))).unwrap_err();
+        assert!(
+            err.to_string().contains("/nonexistent/earth_GEMT1.gfc"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn outputs_do_not_change_the_run() {
+        let sc = crate::scenario::case("FULL").unwrap();
+        let mut a = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+        let mut b = a.clone();
+        for k in 1..=64 {
+            a.advance_to(k as f64 * 0.03125).unwrap();
+            let _ = a.outputs();
+        }
+        b.advance_to(2.0).unwrap();
+        assert_eq!(a.outputs(), b.outputs());
     }
 }
