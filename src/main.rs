@@ -143,8 +143,9 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     // Read the comparison file before the run, too.
     let reference = match &args.compare {
         Some(p) => Some(
+            // The error names the file already (and its cause once).
             sixdof::refdata::RefRows::load(p)
-                .with_context(|| format!("cannot read the comparison file {}", p.display()))?,
+                .map_err(|e| anyhow::anyhow!("cannot read the comparison file: {e}"))?,
         ),
         None => None,
     };

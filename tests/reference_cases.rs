@@ -1,14 +1,15 @@
 //! Whole cases against independent references: the reference simulation's rows (6B, 9D, 10D),
 //! the linear gravity-gradient libration theory (10A, 10C), decoupling (9C vs 9A) and an
-//! adaptive high-order run (case 4 integration error).
+//! adaptive high-order run (case 4 integration error). The libration theory lives in
+//! `sixdof::verify::libration`, shared with `sixdof verify`.
 
 use sixdof::analytic::{libration_periods, orbital_period};
-use sixdof::attitude::t_j2000_to_lvlh;
-use sixdof::math::{Quat, Vec3};
+use sixdof::math::Vec3;
 use sixdof::outputs::Outputs;
 use sixdof::refdata::{jeod, test_data_dir, RefRows};
 use sixdof::scenario::{self, IntegratorKind, Scenario};
 use sixdof::simulation::{DataDir, Simulation};
+use sixdof::verify::libration::{self, long_axis_angles, pitch_theory};
 use sixdof::verify::reference_errors;
 
 fn run(sc: &Scenario) -> Vec<Outputs> {
@@ -109,62 +110,11 @@ fn case_9c_rotation_equals_9a() {
     assert!(dr > 5.0, "force had no effect: {dr}");
 }
 
-/// In-plane and out-of-plane angles of the long (X) body axis relative to LVLH: the in-plane
-/// angle from the LVLH X axis toward Z (the pitch of the roll-pitch-yaw sequence when
-/// out-of-plane motion is small) and the out-of-plane angle toward LVLH Y.
-fn long_axis_angles(o: &Outputs) -> (f64, f64) {
-    let q = Quat::new(
-        o.q_j2000_to_body[0],
-        o.q_j2000_to_body[1],
-        o.q_j2000_to_body[2],
-        o.q_j2000_to_body[3],
-    );
-    let t_l = t_j2000_to_lvlh(&Vec3::from(o.r_j2000_m), &Vec3::from(o.v_j2000_m_s));
-    let x = t_l * q.to_transform().transpose() * Vec3::x();
-    ((-x.z).atan2(x.x), x.y.asin())
-}
-
-/// Mean period (from linearly interpolated zero crossings) and max amplitude of a signal.
+/// Mean period and max amplitude of a signal (the library's, asserting enough crossings).
 fn period_and_amplitude(t: &[f64], y: &[f64]) -> (f64, f64) {
-    let mut crossings = Vec::new();
-    for i in 1..y.len() {
-        if y[i - 1] == 0.0 || y[i - 1].signum() != y[i].signum() {
-            crossings.push(t[i - 1] + (t[i] - t[i - 1]) * y[i - 1] / (y[i - 1] - y[i]));
-        }
-    }
-    let n = crossings.len();
-    assert!(n >= 4, "too few crossings: {n}");
-    let period = 2.0 * (crossings[n - 1] - crossings[0]) / (n - 1) as f64;
-    (period, y.iter().map(|v| v.abs()).fold(0.0, f64::max))
-}
-
-/// Linear pitch libration on a near-circular orbit, to first order in e: with α the long axis'
-/// angle from the radial direction, ν̈ ≈ −2 e n² sin M gives α̈ + 3σ n² α = 2 e n² sin M
-/// (σ = (Izz − Ixx)/Iyy), i.e. the book's free libration plus a forced term 2e/(3σ − 1)·sin M.
-/// Our in-plane deviation is −α. Returns the predicted deviation at the given times.
-fn pitch_theory(sc: &Scenario, t: &[f64], dev0: f64) -> Vec<f64> {
-    let mu = sc.earth.mu_m3_s2;
-    let (r0, v0) = (
-        Vec3::from(sc.orbit.position_j2000_m),
-        Vec3::from(sc.orbit.velocity_j2000_m_s),
-    );
-    let a = 1.0 / (2.0 / r0.norm() - v0.norm_squared() / mu);
-    let n = (mu / a.powi(3)).sqrt();
-    // Eccentricity and mean anomaly at epoch from e cos E = 1 − r/a, e sin E = r·v/√(μa).
-    let (ecos, esin) = (1.0 - r0.norm() / a, r0.dot(&v0) / (mu * a).sqrt());
-    let e = ecos.hypot(esin);
-    let big_e = esin.atan2(ecos);
-    let m0 = big_e - esin;
-    let i = sc.vehicle.inertia_kg_m2;
-    let sigma = (i[2][2] - i[0][0]) / i[1][1];
-    let w = n * (3.0 * sigma).sqrt();
-    let amp = 2.0 * e / (3.0 * sigma - 1.0);
-    let alpha0 = -dev0;
-    let c1 = alpha0 - amp * m0.sin();
-    let c2 = -amp * n * m0.cos() / w;
-    t.iter()
-        .map(|&t| -(c1 * (w * t).cos() + c2 * (w * t).sin() + amp * (m0 + n * t).sin()))
-        .collect()
+    let r = libration::period_and_amplitude(t, y);
+    assert!(r.is_some(), "too few crossings");
+    r.unwrap()
 }
 
 fn check_libration(id: &str) {
