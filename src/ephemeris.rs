@@ -565,17 +565,7 @@ mod tests {
 
     /// TT of the NESC epoch, UTC 2007-11-20 00:00:00 with TAI − UTC = 32 s.
     fn nesc_epoch_tt() -> f64 {
-        CalendarDate {
-            year: 2007,
-            month: 11,
-            day: 20,
-            hour: 0,
-            minute: 0,
-            second: 0.0,
-        }
-        .seconds_since_j2000()
-            + 32.0
-            + 32.184
+        CalendarDate::NESC_EPOCH.seconds_since_j2000() + 32.0 + 32.184
     }
 
     #[test]

@@ -110,6 +110,34 @@ impl RefRows {
     }
 }
 
+/// Panicking accessors for unit tests, which want a failed lookup to name the column.
+#[cfg(test)]
+impl RefRows {
+    /// A file of `tests/data/`.
+    pub(crate) fn test_file(name: &str) -> Self {
+        Self::load(&test_data_dir().join(name)).unwrap_or_else(|e| panic!("{e}"))
+    }
+    pub(crate) fn get_in(&self, row: &[f64], name: &str) -> f64 {
+        row[self.index(name).unwrap_or_else(|e| panic!("{e}"))]
+    }
+    pub(crate) fn get(&self, row: usize, name: &str) -> f64 {
+        self.get_in(&self.rows[row], name)
+    }
+    pub(crate) fn vec(&self, row: usize, prefix: &str) -> Vec3 {
+        Vec3::from_fn(|i, _| self.get(row, &format!("{prefix}[{i}]")))
+    }
+    pub(crate) fn mat_in(&self, row: &[f64], prefix: &str) -> Mat3 {
+        Mat3::from_fn(|i, j| self.get_in(row, &format!("{prefix}[{i}][{j}]")))
+    }
+    pub(crate) fn mat(&self, row: usize, prefix: &str) -> Mat3 {
+        self.mat_in(&self.rows[row], prefix)
+    }
+    /// Row index of simulation time `t`, if logged.
+    pub(crate) fn find_time(&self, t: f64) -> Option<usize> {
+        (0..self.rows.len()).find(|&i| self.get(i, "sys.exec.out.time") == t)
+    }
+}
+
 /// Column prefixes of the reference body state.
 pub mod jeod {
     pub const POS: &str = "vehicle.dyn_body.composite_body.state.trans.position";

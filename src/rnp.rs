@@ -495,61 +495,10 @@ mod tests {
 
     const TOL: f64 = 1e-10;
 
-    /// The reference rows: column name (units stripped) → values, in row order.
-    struct Rows {
-        cols: HashMap<String, usize>,
-        data: Vec<Vec<f64>>,
-    }
-
-    impl Rows {
-        fn load() -> Rows {
-            let path = concat!(
-                env!("CARGO_MANIFEST_DIR"),
-                "/tests/data/RUN_6B_rnp_rows.csv"
-            );
-            let mut rdr = csv::ReaderBuilder::new()
-                .trim(csv::Trim::All)
-                .from_path(path)
-                .unwrap();
-            let cols = rdr
-                .headers()
-                .unwrap()
-                .iter()
-                .enumerate()
-                .map(|(i, h)| (h.split(" {").next().unwrap().trim().to_string(), i))
-                .collect();
-            let data = rdr
-                .records()
-                .map(|r| {
-                    r.unwrap()
-                        .iter()
-                        .map(|v| v.trim().parse::<f64>().unwrap())
-                        .collect()
-                })
-                .collect();
-            Rows { cols, data }
-        }
-        fn get(&self, row: &[f64], name: &str) -> f64 {
-            row[*self
-                .cols
-                .get(name)
-                .unwrap_or_else(|| panic!("no column {name}"))]
-        }
-        fn mat(&self, row: &[f64], name: &str) -> Mat3 {
-            Mat3::from_fn(|i, j| self.get(row, &format!("{name}[{i}][{j}]")))
-        }
-    }
+    use crate::refdata::RefRows as Rows;
 
     fn nesc_time() -> TimeModel {
-        let d = CalendarDate {
-            year: 2007,
-            month: 11,
-            day: 20,
-            hour: 0,
-            minute: 0,
-            second: 0.0,
-        };
-        TimeModel::new(&d, 32.0, 32.469)
+        TimeModel::nesc()
     }
 
     /// Signed angle difference wrapped to (−π, π].
@@ -625,11 +574,11 @@ mod tests {
 
     #[test]
     fn matches_reference_rows() {
-        let rows = Rows::load();
+        let rows = Rows::test_file("RUN_6B_rnp_rows.csv");
         let tm = nesc_time();
         let mut m = Max::default();
-        for row in &rows.data {
-            let t_sim = rows.get(row, "sys.exec.out.time");
+        for row in &rows.rows {
+            let t_sim = rows.get_in(row, "sys.exec.out.time");
             let tt = tm.tt_j2000_s(t_sim);
             let ut1 = tm.ut1_j2000_s(t_sim);
             let pn = precession_nutation(tt);
@@ -640,39 +589,39 @@ mod tests {
                 "T_j2000_to_fixed",
                 max_abs_diff(
                     &full,
-                    &rows.mat(row, "earth.planet.pfix.state.rot.T_parent_this"),
+                    &rows.mat_in(row, "earth.planet.pfix.state.rot.T_parent_this"),
                 ),
             );
             m.put(
                 "precession",
                 max_abs_diff(
                     &pn.t_j2000_to_mod.transpose(),
-                    &rows.mat(row, "earth.rnp.PJ2000.rotation"),
+                    &rows.mat_in(row, "earth.rnp.PJ2000.rotation"),
                 ),
             );
             m.put(
                 "nutation",
                 max_abs_diff(
                     &pn.t_mod_to_tod.transpose(),
-                    &rows.mat(row, "earth.rnp.NJ2000.rotation"),
+                    &rows.mat_in(row, "earth.rnp.NJ2000.rotation"),
                 ),
             );
             m.put(
                 "rotation",
                 max_abs_diff(
                     &t_tod_to_fixed.transpose(),
-                    &rows.mat(row, "earth.rnp.RJ2000.rotation"),
+                    &rows.mat_in(row, "earth.rnp.RJ2000.rotation"),
                 ),
             );
             m.put(
                 "dpsi_rad",
-                pn.dpsi_rad - rows.get(row, "earth.rnp.NJ2000.nutation_in_longitude"),
+                pn.dpsi_rad - rows.get_in(row, "earth.rnp.NJ2000.nutation_in_longitude"),
             );
             m.put(
                 "deps_rad",
-                pn.deps_rad - rows.get(row, "earth.rnp.NJ2000.nutation_in_obliquity"),
+                pn.deps_rad - rows.get_in(row, "earth.rnp.NJ2000.nutation_in_obliquity"),
             );
-            let eq_ref_s = rows.get(row, "earth.rnp.NJ2000.equa_of_equi");
+            let eq_ref_s = rows.get_in(row, "earth.rnp.NJ2000.equa_of_equi");
             m.put(
                 "eq_equinox_rad",
                 pn.eq_equinox_rad - eq_ref_s * RAD_PER_SECOND_OF_TIME,
@@ -683,7 +632,7 @@ mod tests {
             );
             m.put(
                 "gast_rad",
-                angle_diff(gast, rows.get(row, "earth.rnp.RJ2000.theta_gast")),
+                angle_diff(gast, rows.get_in(row, "earth.rnp.RJ2000.theta_gast")),
             );
 
             // The one-call convenience gives the same matrix.
@@ -696,7 +645,7 @@ mod tests {
         keys.sort();
         eprintln!(
             "RUN_6B_rnp_rows.csv: {} rows, max |ours − reference|:",
-            rows.data.len()
+            rows.rows.len()
         );
         for k in &keys {
             eprintln!("  {k:<20} {:.3e}", m.get(k));
@@ -710,22 +659,22 @@ mod tests {
             };
             assert!(m.get(k) < tol, "{k}: {:e} exceeds {tol:e}", m.get(k));
         }
-        assert_eq!(rows.data.len(), 46);
+        assert_eq!(rows.rows.len(), 46);
     }
 
     /// The evidence for the formulation: each rejected alternative misses the rows by more than
     /// the tolerance, the chosen one does not.
     #[test]
     fn reference_formulation_evidence() {
-        let rows = Rows::load();
+        let rows = Rows::test_file("RUN_6B_rnp_rows.csv");
         let tm = nesc_time();
         let mut m = Max::default();
-        for row in &rows.data {
-            let t_sim = rows.get(row, "sys.exec.out.time");
+        for row in &rows.rows {
+            let t_sim = rows.get_in(row, "sys.exec.out.time");
             let (tt, ut1) = (tm.tt_j2000_s(t_sim), tm.ut1_j2000_s(t_sim));
             let pn = precession_nutation(tt);
-            let eq_ref = rows.get(row, "earth.rnp.NJ2000.equa_of_equi") * RAD_PER_SECOND_OF_TIME;
-            let gast_ref = rows.get(row, "earth.rnp.RJ2000.theta_gast");
+            let eq_ref = rows.get_in(row, "earth.rnp.NJ2000.equa_of_equi") * RAD_PER_SECOND_OF_TIME;
+            let gast_ref = rows.get_in(row, "earth.rnp.RJ2000.theta_gast");
             let t = julian_centuries(tt);
             let om = delaunay_arguments_rad(t)[4];
             m.put("eqeq: dpsi cos eps_true", pn.eq_equinox_rad - eq_ref);
@@ -768,17 +717,17 @@ mod tests {
 
     #[test]
     fn reference_schedule_uses_cache_and_matches_rows() {
-        let rows = Rows::load();
+        let rows = Rows::test_file("RUN_6B_rnp_rows.csv");
         let eo = EarthOrientation::new(nesc_time(), RnpMode::reference());
         let mut cache = PnCache::default();
         let mut worst: f64 = 0.0;
-        for row in &rows.data {
-            let t_sim = rows.get(row, "sys.exec.out.time");
+        for row in &rows.rows {
+            let t_sim = rows.get_in(row, "sys.exec.out.time");
             let a = eo.evaluate(t_sim, &mut cache);
-            let r = rows.mat(row, "earth.planet.pfix.state.rot.T_parent_this");
+            let r = rows.mat_in(row, "earth.planet.pfix.state.rot.T_parent_this");
             worst = worst.max(max_abs_diff(&a.t_j2000_to_fixed, &r));
             worst = worst
-                .max(angle_diff(a.gast_rad, rows.get(row, "earth.rnp.RJ2000.theta_gast")).abs());
+                .max(angle_diff(a.gast_rad, rows.get_in(row, "earth.rnp.RJ2000.theta_gast")).abs());
         }
         eprintln!("EarthOrientation (ReferenceCompatible) vs rows: max {worst:.3e}");
         assert!(worst < TOL);

@@ -59,14 +59,7 @@ pub struct TimeSpec {
 impl Default for TimeSpec {
     fn default() -> Self {
         Self {
-            epoch_utc: CalendarDate {
-                year: 2007,
-                month: 11,
-                day: 20,
-                hour: 0,
-                minute: 0,
-                second: 0.0,
-            },
+            epoch_utc: CalendarDate::NESC_EPOCH,
             tai_minus_utc_s: 32.0,
             tai_minus_ut1_s: 32.469,
         }

@@ -35,6 +35,16 @@ pub struct CalendarDate {
 }
 
 impl CalendarDate {
+    /// Epoch of every NESC orbital case: UTC 2007-11-20 00:00:00.
+    pub const NESC_EPOCH: CalendarDate = CalendarDate {
+        year: 2007,
+        month: 11,
+        day: 20,
+        hour: 0,
+        minute: 0,
+        second: 0.0,
+    };
+
     /// Whole-day Julian day number at 0h of the date, as a Julian date (ends in .5).
     /// Fliegel–Van Flandern algorithm, exact in integer arithmetic.
     pub fn jd_at_midnight(&self) -> f64 {
@@ -83,6 +93,12 @@ pub struct TimeModel {
 }
 
 impl TimeModel {
+    /// The NESC cases' time model: epoch [`CalendarDate::NESC_EPOCH`], TAI − UTC = 32 s,
+    /// TAI − UT1 = 32.469 s.
+    pub fn nesc() -> Self {
+        Self::new(&CalendarDate::NESC_EPOCH, 32.0, 32.469)
+    }
+
     pub fn new(epoch_utc: &CalendarDate, tai_minus_utc_s: f64, tai_minus_ut1_s: f64) -> Self {
         Self {
             epoch_utc_j2000_s: epoch_utc.seconds_since_j2000(),
@@ -127,14 +143,7 @@ mod tests {
     #[test]
     fn nesc_epoch_julian_date() {
         // 2007-11-20 00:00 is JD 2454424.5 (USNO calendar converter).
-        let d = CalendarDate {
-            year: 2007,
-            month: 11,
-            day: 20,
-            hour: 0,
-            minute: 0,
-            second: 0.0,
-        };
+        let d = CalendarDate::NESC_EPOCH;
         assert_eq!(d.jd_at_midnight(), 2_454_424.5);
         assert_eq!(d.seconds_since_j2000(), 2879.5 * 86_400.0);
         // J2000 itself.
@@ -170,14 +179,7 @@ mod tests {
 
     #[test]
     fn scale_offsets() {
-        let d = CalendarDate {
-            year: 2007,
-            month: 11,
-            day: 20,
-            hour: 0,
-            minute: 0,
-            second: 0.0,
-        };
+        let d = CalendarDate::NESC_EPOCH;
         let tm = TimeModel::new(&d, 32.0, 32.469);
         let utc = tm.utc_j2000_s(10.0);
         assert_eq!(tm.tai_j2000_s(10.0) - utc, 32.0);

@@ -768,15 +768,7 @@ mod tests {
     fn solar_angles_sanity() {
         // 2007-11-20 0h UTC (NESC epoch): declination −19.6° (almanac), day 324; the Sun is near
         // the anti-meridian of Greenwich, shifted by the equation of time (+14 min ≈ +3.5°).
-        let t = CalendarDate {
-            year: 2007,
-            month: 11,
-            day: 20,
-            hour: 0,
-            minute: 0,
-            second: 0.0,
-        }
-        .seconds_since_j2000();
+        let t = CalendarDate::NESC_EPOCH.seconds_since_j2000();
         for m in [SolarPositionModel::Reference, SolarPositionModel::MetV2] {
             let s = solar_angles(t, m);
             assert!(

@@ -7,9 +7,6 @@
 //! ρ = 2 m |a| / (Cd A |v − ω × r|²), and compared with MET evaluated at the row's geodetic
 //! position and UTC.
 
-use std::collections::HashMap;
-use std::path::PathBuf;
-
 use super::{Atmosphere, MetModel, SolarActivityLevel, SolarPositionModel};
 use crate::drag::{density_from_drag, relative_velocity, EARTH_ROTATION_RATE};
 use crate::geodetic::fixed_to_geodetic;
@@ -22,55 +19,7 @@ const AREA: f64 = 1.0;
 /// Reference integration step, s (the atmosphere is refreshed once per step).
 const DT: f64 = 0.03125;
 
-struct Rows {
-    index: HashMap<String, usize>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Rows {
-    fn load(name: &str) -> Rows {
-        let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data")
-            .join(name);
-        let mut rdr = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_path(&path)
-            .expect("open rows");
-        let index = rdr
-            .headers()
-            .expect("header")
-            .iter()
-            .enumerate()
-            .map(|(i, h)| (h.split(" {").next().unwrap().trim().to_string(), i))
-            .collect();
-        let rows = rdr
-            .records()
-            .map(|r| {
-                r.expect("row")
-                    .iter()
-                    .map(|x| x.parse::<f64>().expect("number"))
-                    .collect()
-            })
-            .collect();
-        Rows { index, rows }
-    }
-    fn get(&self, row: usize, name: &str) -> f64 {
-        self.rows[row][*self
-            .index
-            .get(name)
-            .unwrap_or_else(|| panic!("no column {name}"))]
-    }
-    fn vec3(&self, row: usize, prefix: &str) -> Vec3 {
-        Vec3::new(
-            self.get(row, &format!("{prefix}[0]")),
-            self.get(row, &format!("{prefix}[1]")),
-            self.get(row, &format!("{prefix}[2]")),
-        )
-    }
-    fn mat3(&self, row: usize, prefix: &str) -> Mat3 {
-        Mat3::from_fn(|i, j| self.get(row, &format!("{prefix}[{i}][{j}]")))
-    }
-}
+use crate::refdata::RefRows as Rows;
 
 /// One reference row compared with MET.
 struct Comparison {
@@ -96,17 +45,9 @@ struct Comparison {
 }
 
 fn compare_rows() -> Vec<Comparison> {
-    let state = Rows::load("RUN_6B_state_rows.csv");
-    let rnp = Rows::load("RUN_6B_rnp_rows.csv");
-    let epoch = CalendarDate {
-        year: 2007,
-        month: 11,
-        day: 20,
-        hour: 0,
-        minute: 0,
-        second: 0.0,
-    }
-    .seconds_since_j2000();
+    let state = Rows::test_file("RUN_6B_state_rows.csv");
+    let rnp = Rows::test_file("RUN_6B_rnp_rows.csv");
+    let epoch = CalendarDate::NESC_EPOCH.seconds_since_j2000();
     let Atmosphere::Met { f107, f107_avg, ap } = Atmosphere::met_level(SolarActivityLevel::Mean)
     else {
         unreachable!()
@@ -122,10 +63,10 @@ fn compare_rows() -> Vec<Comparison> {
         let j = (0..rnp.rows.len())
             .find(|&j| rnp.get(j, "sys.exec.out.time") == t)
             .expect("RNP row at the same time");
-        let t_fix = rnp.mat3(j, "earth.planet.pfix.state.rot.T_parent_this");
-        let r = state.vec3(i, "vehicle.dyn_body.composite_body.state.trans.position");
-        let v = state.vec3(i, "vehicle.dyn_body.composite_body.state.trans.velocity");
-        let a = state.vec3(i, "vehicle.dyn_body.derivs.non_grav_accel");
+        let t_fix = rnp.mat(j, "earth.planet.pfix.state.rot.T_parent_this");
+        let r = state.vec(i, "vehicle.dyn_body.composite_body.state.trans.position");
+        let v = state.vec(i, "vehicle.dyn_body.composite_body.state.trans.velocity");
+        let a = state.vec(i, "vehicle.dyn_body.derivs.non_grav_accel");
         // The reference's wind turns about the J2000 Z axis (JEOD WindVelocity: inertial z × r).
         let omega_ref = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE);
         let omega_pole = t_fix.transpose() * omega_ref;

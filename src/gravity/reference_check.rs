@@ -29,69 +29,18 @@
 //!   field-difference floor. The t = 0 residual is no different from the others.
 //! * 7A (4×4 + Sun + Moon): residual 0.46e-6 … 1.11e-6 m/s² with GEM-T1 (similar with GGM02C) — the third-body
 //!   acceleration, as expected; not informative about gravity.
-use std::collections::HashMap;
 
 use super::*;
-use crate::math::{Mat3, Vec3};
 
 const GM_HEADER_GEMT1: f64 = 3.98600436e14;
 
-struct Table {
-    cols: HashMap<String, usize>,
-    rows: Vec<Vec<f64>>,
-}
-
-impl Table {
-    fn read(name: &str) -> Table {
-        let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
-        let mut rd = csv::ReaderBuilder::new()
-            .trim(csv::Trim::All)
-            .from_path(&path)
-            .unwrap();
-        let cols = rd
-            .headers()
-            .unwrap()
-            .iter()
-            .enumerate()
-            .map(|(i, h)| (h.split(" {").next().unwrap().trim().to_string(), i))
-            .collect();
-        let rows = rd
-            .records()
-            .map(|r| {
-                r.unwrap()
-                    .iter()
-                    .map(|v| v.trim().parse::<f64>().unwrap())
-                    .collect()
-            })
-            .collect();
-        Table { cols, rows }
-    }
-    fn get(&self, row: usize, col: &str) -> f64 {
-        self.rows[row][*self
-            .cols
-            .get(col)
-            .unwrap_or_else(|| panic!("no column {col}"))]
-    }
-    fn vec(&self, row: usize, prefix: &str) -> Vec3 {
-        Vec3::new(
-            self.get(row, &format!("{prefix}[0]")),
-            self.get(row, &format!("{prefix}[1]")),
-            self.get(row, &format!("{prefix}[2]")),
-        )
-    }
-    fn mat(&self, row: usize, prefix: &str) -> Mat3 {
-        Mat3::from_fn(|i, j| self.get(row, &format!("{prefix}[{i}][{j}]")))
-    }
-    fn find_time(&self, t: f64) -> Option<usize> {
-        (0..self.rows.len()).find(|&i| self.get(i, "sys.exec.out.time") == t)
-    }
-}
+use crate::refdata::RefRows as Table;
 
 /// Per row of `state` whose time is also in the Earth-orientation file: (time, |a − a_ref|,
 /// |a_ref|), J2000, where a = Tᵀ·a_fixed(T·r) from the evaluator.
 fn residuals(state: &str, g: &mut SphericalHarmonicGravity) -> Vec<(f64, f64, f64)> {
-    let st = Table::read(state);
-    let rnp = Table::read("RUN_6B_rnp_rows.csv");
+    let st = Table::test_file(state);
+    let rnp = Table::test_file("RUN_6B_rnp_rows.csv");
     let mut out = Vec::new();
     for i in 0..st.rows.len() {
         let t = st.get(i, "sys.exec.out.time");
@@ -126,7 +75,7 @@ fn summary(label: &str, res: &[(f64, f64, f64)]) -> (f64, f64) {
 #[test]
 fn case_3b_rows_with_gemt1() {
     let field = GravityField::gemt1();
-    let st = Table::read("RUN_3B_state_rows.csv");
+    let st = Table::test_file("RUN_3B_state_rows.csv");
     assert!(
         st.vec(0, "vehicle.dyn_body.composite_body.state.trans.position")
             .norm()
