@@ -490,7 +490,6 @@ impl EarthOrientation {
 mod tests {
     use super::*;
     use crate::math::max_abs_diff;
-    use crate::time::CalendarDate;
     use std::collections::HashMap;
 
     const TOL: f64 = 1e-10;
