@@ -1246,17 +1246,23 @@ fn fmt_opt(v: Option<f64>) -> String {
 /// The criteria table as text (one line per check; not-run cases one line each) with a
 /// footer explaining the exit status.
 pub fn format_table(results: &[CaseResult]) -> String {
+    let w = results
+        .iter()
+        .map(|r| r.case.len())
+        .max()
+        .unwrap_or(0)
+        .max(10);
     let mut s = format!(
-        "{:<11} {:<50} {:>11} {:<6} {:>9} {:>17}  {:<6} note\n",
+        "{:<w$} {:<50} {:>11} {:<6} {:>9} {:>17}  {:<6} note\n",
         "case", "quantity", "max error", "unit", "criterion", "goal (issue)", "result"
     );
     for r in results {
         if let Some(why) = &r.not_run {
-            s += &format!("{:<11} NOT RUN: {why}\n", r.case);
+            s += &format!("{:<w$} NOT RUN: {why}\n", r.case);
             continue;
         }
         if r.checks.is_empty() {
-            s += &format!("{:<11} ran; no reference for this case\n", r.case);
+            s += &format!("{:<w$} ran; no reference for this case\n", r.case);
         }
         for c in &r.checks {
             let o = c.outcome();
@@ -1268,7 +1274,7 @@ pub fn format_table(results: &[CaseResult]) -> String {
                 (None, None) => String::new(),
             };
             s += &format!(
-                "{:<11} {:<50} {:>11.3e} {:<6} {:>9} {:>17}  {:<6} {}\n",
+                "{:<w$} {:<50} {:>11.3e} {:<6} {:>9} {:>17}  {:<6} {}\n",
                 c.case,
                 c.quantity,
                 c.max_error,
