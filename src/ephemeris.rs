@@ -529,6 +529,50 @@ impl Ephemeris {
         (Vec3::from(pos), Vec3::from(vel) * dxdt_per_day)
     }
 
+    #[inline]
+    fn eval_pos_in_record(&self, i: usize, body: Body, t: f64) -> Vec3 {
+        let lay = self.bodies[body as usize];
+        let rec_start = self.start_s + i as f64 * self.record_s; // exact
+        let sub_s = self.record_s / lay.n_sub as f64; // exact (a multiple of 43 200 s)
+        let tau = t - rec_start; // exact: both on the same binade grid, |tau| < 2^22 s
+        let k = ((tau / sub_s).floor() as usize).min(lay.n_sub - 1);
+        let x = 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0;
+        let n = lay.n_coef;
+        let base = i * self.record_len + lay.offset + k * 3 * n;
+        let c = &self.coeffs[base..base + 3 * n];
+
+        // One pass over the degrees: T_j(x) and T_j'(x) by their recurrences, accumulated for
+        // the three axes at once (no arrays, no allocation).
+        let (cx, rest) = c.split_at(n);
+        let (cy, cz) = rest.split_at(n);
+        let mut pos = [cx[0] + cx[1] * x, cy[0] + cy[1] * x, cz[0] + cz[1] * x];
+        let (mut t_prev, mut t_cur) = (1.0, x);
+        let two_x = 2.0 * x;
+        for j in 2..n {
+            let t_next = two_x * t_cur - t_prev;
+            pos[0] += cx[j] * t_next;
+            pos[1] += cy[j] * t_next;
+            pos[2] += cz[j] * t_next;
+            (t_prev, t_cur) = (t_cur, t_next);
+        }
+        Vec3::from(pos)
+    }
+
+    /// Geocentric Sun and Moon positions only (m), as [`Self::geocentric_sun_moon_j2000`].
+    #[inline]
+    pub fn geocentric_sun_moon_positions_j2000(
+        &self,
+        tdb_j2000_s: f64,
+    ) -> Result<(Vec3, Vec3), EphemerisError> {
+        let i = self.record_index(tdb_j2000_s)?;
+        let sun_p = self.eval_pos_in_record(i, Body::Sun, tdb_j2000_s);
+        let emb_p = self.eval_pos_in_record(i, Body::EarthMoonBarycenter, tdb_j2000_s);
+        let moon_p = self.eval_pos_in_record(i, Body::Moon, tdb_j2000_s);
+        let earth_share = 1.0 / (1.0 + self.emrat);
+        let earth_p = emb_p - moon_p * earth_share;
+        Ok(((sun_p - earth_p) * KM_TO_M, moon_p * KM_TO_M))
+    }
+
     /// Geocentric Sun and Moon at `tdb_j2000_s` (TDB seconds since J2000), ICRF/J2000 axes,
     /// metres and metres per second. Earth = EMB − Moon_geo/(1 + EMRAT); Sun_geo = Sun − Earth.
     /// Allocation-free (except when building an error).

@@ -66,20 +66,26 @@ impl Ellipsoid {
         let ep2 = e2 / (1.0 - e2); // second eccentricity squared
         let p = r.x.hypot(r.y);
         let z = r.z;
-        // Parametric (reduced) latitude β of the foot point; start from the point's own.
-        let mut beta = (a * z).atan2(b * p);
-        let mut lat = 0.0;
+        // Bowring's iteration on the direction (cos β, sin β) of the parametric latitude of the
+        // foot point, kept as a unit vector: no trigonometry in the loop, and no tan β to blow
+        // up at the poles (p = 0 gives cos β = 0 exactly).
+        let h0 = (a * z).hypot(b * p);
+        let (mut sb, mut cb) = ((a * z) / h0, (b * p) / h0);
+        let (mut num, mut den) = (z, p);
         for _ in 0..16 {
-            let (sb, cb) = beta.sin_cos();
-            lat = (z + ep2 * b * sb * sb * sb).atan2(p - e2 * a * cb * cb * cb);
-            let (sl, cl) = lat.sin_cos();
-            let beta_next = ((1.0 - self.f) * sl).atan2(cl);
-            let done = (beta_next - beta).abs() <= 1e-15;
-            beta = beta_next;
+            num = z + ep2 * b * sb * sb * sb;
+            den = p - e2 * a * cb * cb * cb;
+            let (sn, cn) = ((1.0 - self.f) * num, den);
+            let h = sn.hypot(cn);
+            let (sb_next, cb_next) = (sn / h, cn / h);
+            let done = (sb_next - sb).abs() <= 1e-16 && (cb_next - cb).abs() <= 1e-16;
+            sb = sb_next;
+            cb = cb_next;
             if done {
                 break;
             }
         }
+        let lat = num.atan2(den);
         let (sl, cl) = lat.sin_cos();
         let alt = p * cl + z * sl - a * (1.0 - e2 * sl * sl).sqrt();
         Geodetic {

@@ -298,7 +298,7 @@ pub fn gmst_rad(ut1_j2000_s: f64) -> f64 {
     let d = whole_days + day_fraction;
     let turns =
         GMST_DAYS_AT_J2000 + day_fraction + ((GMST_D3 * d + GMST_D2) * d + GMST_EXTRA_RATE) * d;
-    turns.rem_euclid(1.0) * TAU
+    (turns - turns.floor()) * TAU
 }
 
 /// Sidereal rotation: GAST = GMST(UT1) + equation of the equinoxes of `pn`, and the matrix
@@ -308,7 +308,14 @@ pub fn gmst_rad(ut1_j2000_s: f64) -> f64 {
 /// TT and UT1; the reference's IAU-1982 form uses UT1 only, so it is not used.
 pub fn earth_rotation(pn: &PrecessionNutation, ut1_j2000_s: f64, tt_j2000_s: f64) -> (f64, Mat3) {
     let _ = tt_j2000_s;
-    let gast = (gmst_rad(ut1_j2000_s) + pn.eq_equinox_rad).rem_euclid(TAU);
+    let g = gmst_rad(ut1_j2000_s) + pn.eq_equinox_rad;
+    let gast = if g < 0.0 {
+        g + TAU
+    } else if g >= TAU {
+        g - TAU
+    } else {
+        g
+    };
     (gast, rot_z(gast))
 }
 

@@ -15,8 +15,6 @@ pub use met::{
 
 use thiserror::Error;
 
-use crate::geodetic::Geodetic;
-
 /// Why an atmosphere could not be evaluated.
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 pub enum AtmosphereError {
@@ -107,67 +105,6 @@ impl Atmosphere {
                 temperature: None,
             }),
         }
-    }
-
-    /// Total mass density, kg/m³.
-    pub density: f64,
-    /// Local temperature, K (`None` for the constant-density model).
-    pub temperature: Option<f64>,
-}
-
-impl Atmosphere {
-    /// MET at one of the NESC activity levels.
-    pub fn met_level(level: SolarActivityLevel) -> Self {
-        let (f107, f107_avg, ap) = match level {
-            SolarActivityLevel::Minimum => (70.0, 70.0, 0.0),
-            SolarActivityLevel::Mean => (128.8, 128.8, 15.7),
-            SolarActivityLevel::Maximum => (250.0, 250.0, 25.0),
-        };
-        Atmosphere::Met { f107, f107_avg, ap }
-    }
-
-    /// The constant-density atmosphere of NESC case 6A.
-    pub fn nesc_constant() -> Self {
-        Atmosphere::Constant {
-            density: NESC_CONSTANT_DENSITY,
-        }
-    }
-
-    /// Evaluate at UTC `utc_j2000_s` and geodetic latitude/longitude (rad) and altitude (m).
-    pub fn evaluate(
-        &self,
-        utc_j2000_s: f64,
-        latitude_rad: f64,
-        longitude_rad: f64,
-        altitude_m: f64,
-    ) -> Result<AtmosphereSample, AtmosphereError> {
-        match *self {
-            Atmosphere::Met { f107, f107_avg, ap } => {
-                let s = MetModel::new(f107, f107_avg, ap).evaluate(
-                    utc_j2000_s,
-                    latitude_rad,
-                    longitude_rad,
-                    altitude_m,
-                )?;
-                Ok(AtmosphereSample {
-                    density: s.density,
-                    temperature: Some(s.temperature),
-                })
-            }
-            Atmosphere::Constant { density } => Ok(AtmosphereSample {
-                density,
-                temperature: None,
-            }),
-        }
-    }
-
-    /// [`Atmosphere::evaluate`] at WGS-84 geodetic coordinates.
-    pub fn evaluate_geodetic(
-        &self,
-        utc_j2000_s: f64,
-        g: &Geodetic,
-    ) -> Result<AtmosphereSample, AtmosphereError> {
-        self.evaluate(utc_j2000_s, g.lat_rad, g.lon_rad, g.alt_m)
     }
 
     /// Total mass density, kg/m³.
