@@ -27,7 +27,7 @@
 //!   Gauss–Legendre quadrature on the MET cells 90/105/125/160/200/300/500/1 500/2 500 km with
 //!   4, 5, 6, 6, 6, 6, 6, 6 points (the last cell used is truncated at the altitude).
 //! * **Against the reference.** Density agrees with the NESC 6B reference rows to 1.6e-6
-//!   (1.5e-6 of it is the reference's lower-boundary factor rounded to 2.1926e-5), provided the
+//!   (with the reference's lower-boundary factor, rounded to 2.1926e-5), provided the
 //!   caller does as the reference: the atmosphere (density *and* wind ω ẑ_J2000 × r) evaluated
 //!   once per integration step from the step-start state and held over the RK4 stages.
 //! * **Outputs.** [`MetState`]: exospheric and local temperature, number densities, mean
@@ -53,9 +53,16 @@ const AVOGADRO: f64 = 6.02257e23;
 const G0: f64 = 9.80665;
 const RE_KM: f64 = 6356.766;
 /// Lower boundary: density (kg/m³), temperature (K), mean molecular mass (g/mol).
+#[cfg(test)]
 const RHO_90: f64 = 3.46e-6;
 const T_90: f64 = 183.0;
+#[cfg(test)]
 const M_90: f64 = 28.878;
+/// The barometric equation's lower-boundary factor ρ90·T90/M90, kg·K/(m³·g/mol), as the
+/// reference (JEOD's MET) carries it: rounded to 2.1926e-5. The report's ρ90, T90 and M90 give
+/// 2.1926033e-5; the rounded value removes a constant 1.5e-6 density offset against the NESC 6B
+/// rows and is invisible in the report's 4-digit sample output.
+const RHO90_T90_OVER_M90: f64 = 2.1926e-5;
 /// Sea-level mean molecular mass used by the partition equations 2–4, g/mol.
 const M_SEA_LEVEL: f64 = 28.96;
 /// Altitude of the temperature inflection point, km.
@@ -564,7 +571,7 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let baro = gauss(4, 90.0, z1, &|x: f64| {
         mol_weight(x) * gravity(x) / profile.temperature(x)
     });
-    let rho1 = RHO_90 * T_90 / M_90 * (m1 / t1) * (-baro / R_GAS).exp();
+    let rho1 = RHO90_T90_OVER_M90 * (m1 / t1) * (-baro / R_GAS).exp();
 
     // Partition of the mixed atmosphere (eqs. 2–4); number densities in m⁻³.
     let n_mean = rho1 * 1000.0 * AVOGADRO / m1;
@@ -945,5 +952,14 @@ mod tests {
         );
         // Generous bound (shared, possibly loaded machine); the measured cost is printed.
         assert!(per_call < 50e-6);
+    }
+
+    #[test]
+    fn lower_boundary_factor_is_the_rounded_report_value() {
+        let exact = RHO_90 * T_90 / M_90;
+        assert!(
+            (exact / RHO90_T90_OVER_M90 - 1.0 - 1.5e-6).abs() < 1e-8,
+            "{exact}"
+        );
     }
 }

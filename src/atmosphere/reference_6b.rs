@@ -141,13 +141,12 @@ fn met_density_matches_reference_case_6b() {
     );
     // The goal is drag within 1 % at every row; the model reproduces the reference
     // far closer, so the test guards that. Error budget of the step-start comparison:
-    // * 1.50e-6, constant: the reference's lower-boundary factor ρ90·T90/M90 is the rounded
-    //   2.1926e-5 kg K/(m³ g/mol); the report's values give 3.46e-6·183/28.878 = 2.1926033e-5;
+    // * 0: the lower-boundary factor ρ90·T90/M90 is the reference's rounded 2.1926e-5 (with
+    //   the report's 3.46e-6·183/28.878 = 2.1926033e-5 a constant 1.50e-6 offset appears);
     // * < 1e-7 each: the step-start state rebuilt as r − vΔt (5 mm), the reference's 7-digit
     //   Gauss nodes and weights, its 9-digit angle constants, the logged digits.
-    // Hence |rel − 1.50e-6| ≤ 5e-7 at every row, and the acceleration is along −v_rel to
-    // round-off.
-    let offset = 2.192_603_3e-5 / 2.1926e-5 - 1.0;
+    // Hence |rel| ≤ 5e-7 at every row, and the acceleration is along −v_rel to round-off.
+    let offset = 0.0;
     for c in &rows {
         assert!(
             (c.rel_step_start - offset).abs() <= 5e-7,
