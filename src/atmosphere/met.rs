@@ -958,7 +958,7 @@ mod tests {
     fn lower_boundary_factor_is_the_rounded_report_value() {
         let exact = RHO_90 * T_90 / M_90;
         assert!(
-            (exact / RHO90_T90_OVER_M90 - 1.0 - 1.5e-6).abs() < 1e-8,
+            (exact / RHO90_T90_OVER_M90 - 1.0 - 1.535e-6).abs() < 1e-9,
             "{exact}"
         );
     }
