@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{a747d26b-1718-a0b2-0091-52bd3767cc2b}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{b321b0c5-5a5f-eaee-b3c6-30fddc89002b}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -116,7 +116,7 @@
     <ScalarVariable name="inertia_kg_m2_YZ" valueReference="29" description="Inertia about the CoM, structural axes, YZ = ZY (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg.m2" start="590000"/>
     </ScalarVariable>
-    <ScalarVariable name="integrationStep_s" valueReference="30" description="Integration step (RK4) or maximum step (adaptive); doStep sizes must be multiples of it (RK4) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="integrationStep_s" valueReference="30" description="Integration step (RK4) or maximum step (adaptive). RK4: a doStep that is a multiple of it takes that many steps; any other doStep of at least one step takes full steps and a final partial step landing on the communication point (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="0.03125"/>
     </ScalarVariable>
     <ScalarVariable name="gravityDegree" valueReference="40" description="Spherical-harmonic degree of the Earth's gravity field; 0 = point mass (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">

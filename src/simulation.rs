@@ -529,6 +529,49 @@ impl Simulation {
         Ok(())
     }
 
+    /// RK4 only: one integration step from the current time to `target`, of any length in
+    /// (0, h] — a full step or a partial one, e.g. the last step landing on a communication
+    /// point that is not on the h grid. It evaluates exactly as [`Self::advance_to`]'s steps
+    /// do (held quantities at the step start, quaternion renormalised). Afterwards the time is
+    /// `target`, snapped to the grid time `k·h` when within 1e-9·h of it (then `advance_to`
+    /// continues on the grid); off the grid only this method may advance the simulation.
+    pub fn advance_partial_to(&mut self, target: f64) -> Result<(), SimError> {
+        let (t0, h) = (self.t, self.h);
+        let dt = target - t0;
+        if self.adaptive.is_some() || !(dt > 0.0 && dt <= h * (1.0 + 1e-12)) {
+            return Err(SimError::BadTarget {
+                target,
+                reason: format!(
+                    "a partial RK4 step must end within (0, {h}] s after the current time {t0} s"
+                ),
+            });
+        }
+        let mut ctx = self.step_context(t0)?;
+        let y = self.state.to_vec();
+        let models = &self.models;
+        let scratch = &mut self.scratch;
+        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
+        let mut y1 = rk4_step(&mut f, t0, &y, dt);
+        let n = (y1[6] * y1[6] + y1[7] * y1[7] + y1[8] * y1[8] + y1[9] * y1[9]).sqrt();
+        for k in 6..10 {
+            y1[k] /= n;
+        }
+        let st = BodyState::from_vec(&y1);
+        if !st.is_finite() {
+            return Err(SimError::NonFinite { t: target });
+        }
+        self.state = st;
+        let k = (target / h).round();
+        if (target - k * h).abs() <= 1e-9 * h {
+            self.step_index = k as u64;
+            self.t = k * h;
+        } else {
+            self.step_index = (target / h).floor() as u64;
+            self.t = target;
+        }
+        Ok(())
+    }
+
     /// The mutable part of the simulation: enough, with the scenario, to continue a run bit for
     /// bit (FMU state get/set/serialize).
     pub fn snapshot(&self) -> Snapshot {

@@ -19,7 +19,7 @@
 
 use crate::outputs::COLUMNS;
 use crate::scenario::{self, GravityModelKind, Scenario};
-use serde::Serialize;
+use fmi2_export::xml;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
 
@@ -336,7 +336,7 @@ fn build_table() -> Vec<Variable> {
                 set: |s, v| inertia_set(s, 1, 2, v),
             },
         },
-        real_param!(30, "integrationStep_s", "s", "Integration step (RK4) or maximum step (adaptive); doStep sizes must be multiples of it (RK4) (overrides the scenario when set)", |s| s.integrator.step_s),
+        real_param!(30, "integrationStep_s", "s", "Integration step (RK4) or maximum step (adaptive). RK4: a doStep that is a multiple of it takes that many steps; any other doStep of at least one step takes full steps and a final partial step landing on the communication point (overrides the scenario when set)", |s| s.integrator.step_s),
         Variable {
             vr: 40,
             name: "gravityDegree",
@@ -477,214 +477,13 @@ pub fn apply_overrides(
 }
 
 // ---------------------------------------------------------------------------------------------
-// modelDescription.xml (quick-xml + serde)
-
-#[derive(Serialize)]
-#[serde(rename = "fmiModelDescription")]
-struct ModelDescriptionXml {
-    #[serde(rename = "@fmiVersion")]
-    fmi_version: &'static str,
-    #[serde(rename = "@modelName")]
-    model_name: &'static str,
-    #[serde(rename = "@guid")]
-    guid: String,
-    #[serde(rename = "@description")]
-    description: &'static str,
-    #[serde(rename = "@version")]
-    version: &'static str,
-    #[serde(rename = "@generationTool")]
-    generation_tool: String,
-    #[serde(rename = "@variableNamingConvention")]
-    naming: &'static str,
-    #[serde(rename = "@numberOfEventIndicators")]
-    event_indicators: u32,
-    #[serde(rename = "CoSimulation")]
-    co_simulation: CoSimulationXml,
-    #[serde(rename = "UnitDefinitions")]
-    units: UnitDefinitionsXml,
-    #[serde(rename = "LogCategories")]
-    log_categories: LogCategoriesXml,
-    #[serde(rename = "DefaultExperiment")]
-    default_experiment: DefaultExperimentXml,
-    #[serde(rename = "ModelVariables")]
-    model_variables: ModelVariablesXml,
-    #[serde(rename = "ModelStructure")]
-    model_structure: ModelStructureXml,
-}
-
-#[derive(Serialize)]
-struct CoSimulationXml {
-    #[serde(rename = "@modelIdentifier")]
-    model_identifier: &'static str,
-    #[serde(rename = "@needsExecutionTool")]
-    needs_execution_tool: bool,
-    #[serde(rename = "@canHandleVariableCommunicationStepSize")]
-    variable_step: bool,
-    #[serde(rename = "@canInterpolateInputs")]
-    interpolate_inputs: bool,
-    #[serde(rename = "@maxOutputDerivativeOrder")]
-    max_output_derivative_order: u32,
-    #[serde(rename = "@canRunAsynchronuously")]
-    asynchronous: bool,
-    #[serde(rename = "@canBeInstantiatedOnlyOncePerProcess")]
-    once_per_process: bool,
-    #[serde(rename = "@canNotUseMemoryManagementFunctions")]
-    no_memory_management: bool,
-    #[serde(rename = "@canGetAndSetFMUstate")]
-    get_set_state: bool,
-    #[serde(rename = "@canSerializeFMUstate")]
-    serialize_state: bool,
-    #[serde(rename = "@providesDirectionalDerivative")]
-    directional_derivative: bool,
-}
-
-#[derive(Serialize)]
-struct UnitDefinitionsXml {
-    #[serde(rename = "Unit")]
-    units: Vec<UnitXml>,
-}
-
-#[derive(Serialize)]
-struct UnitXml {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "BaseUnit")]
-    base: BaseUnitXml,
-}
-
-#[derive(Serialize, Default)]
-struct BaseUnitXml {
-    #[serde(rename = "@kg", skip_serializing_if = "is_zero")]
-    kg: i32,
-    #[serde(rename = "@m", skip_serializing_if = "is_zero")]
-    m: i32,
-    #[serde(rename = "@s", skip_serializing_if = "is_zero")]
-    s: i32,
-    #[serde(rename = "@K", skip_serializing_if = "is_zero")]
-    k: i32,
-    #[serde(rename = "@rad", skip_serializing_if = "is_zero")]
-    rad: i32,
-    #[serde(rename = "@factor", skip_serializing_if = "Option::is_none")]
-    factor: Option<f64>,
-}
-
-fn is_zero(x: &i32) -> bool {
-    *x == 0
-}
-
-#[derive(Serialize)]
-struct LogCategoriesXml {
-    #[serde(rename = "Category")]
-    categories: Vec<CategoryXml>,
-}
-
-#[derive(Serialize)]
-struct CategoryXml {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@description")]
-    description: &'static str,
-}
-
-#[derive(Serialize)]
-struct DefaultExperimentXml {
-    #[serde(rename = "@startTime")]
-    start: f64,
-    #[serde(rename = "@stopTime")]
-    stop: f64,
-    #[serde(rename = "@stepSize")]
-    step: f64,
-}
-
-#[derive(Serialize)]
-struct ModelVariablesXml {
-    #[serde(rename = "ScalarVariable")]
-    vars: Vec<ScalarVariableXml>,
-}
-
-#[derive(Serialize)]
-struct ScalarVariableXml {
-    #[serde(rename = "@name")]
-    name: &'static str,
-    #[serde(rename = "@valueReference")]
-    vr: u32,
-    #[serde(rename = "@description")]
-    description: &'static str,
-    #[serde(rename = "@causality")]
-    causality: &'static str,
-    #[serde(rename = "@variability")]
-    variability: &'static str,
-    #[serde(rename = "@initial", skip_serializing_if = "Option::is_none")]
-    initial: Option<&'static str>,
-    #[serde(rename = "$value")]
-    ty: TypeXml,
-}
-
-#[derive(Serialize)]
-enum TypeXml {
-    Real {
-        #[serde(rename = "@unit", skip_serializing_if = "Option::is_none")]
-        unit: Option<&'static str>,
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<f64>,
-    },
-    Integer {
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<i32>,
-    },
-    Boolean {
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<bool>,
-    },
-    String {
-        #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
-        start: Option<String>,
-    },
-}
-
-#[derive(Serialize)]
-struct ModelStructureXml {
-    #[serde(rename = "Outputs")]
-    outputs: UnknownsXml,
-    #[serde(rename = "InitialUnknowns")]
-    initial_unknowns: UnknownsXml,
-}
-
-#[derive(Serialize)]
-struct UnknownsXml {
-    #[serde(rename = "Unknown")]
-    unknowns: Vec<UnknownXml>,
-}
-
-#[derive(Serialize)]
-struct UnknownXml {
-    #[serde(rename = "@index")]
-    index: usize,
-}
+// modelDescription.xml (the shared writer of fmi2-export)
 
 /// Log categories the FMU declares (and accepts in `fmi2SetDebugLogging`).
-pub const LOG_CATEGORIES: &[(&str, &str)] = &[
-    (
-        "logStatusError",
-        "Calls that return fmi2Error, with the reason",
-    ),
-    ("logStatusWarning", "Calls that return fmi2Warning"),
-    ("logStatusDiscard", "Calls that return fmi2Discard"),
-    ("logAll", "Everything, including a trace of the calls"),
-];
+pub use fmi2_export::LOG_CATEGORIES;
 
-fn unit_definitions() -> Vec<UnitXml> {
-    let u = |name, kg, m, s, k, rad, factor| UnitXml {
-        name,
-        base: BaseUnitXml {
-            kg,
-            m,
-            s,
-            k,
-            rad,
-            factor,
-        },
-    };
+fn unit_definitions() -> Vec<xml::Unit> {
+    let u = |name, kg, m, s, k, rad, factor| xml::unit(name, [kg, m, s, k, rad], factor);
     vec![
         u("1", 0, 0, 0, 0, 0, None),
         u("s", 0, 0, 1, 0, 0, None),
@@ -703,11 +502,9 @@ fn unit_definitions() -> Vec<UnitXml> {
     ]
 }
 
-const GUID_PLACEHOLDER: &str = "{00000000-0000-0000-0000-000000000000}";
-
 fn xml_with_guid(guid: &str) -> String {
     let vars = variables();
-    let md = ModelDescriptionXml {
+    let md = xml::ModelDescription {
         fmi_version: "2.0",
         model_name: "SixDof",
         guid: guid.to_string(),
@@ -716,39 +513,22 @@ fn xml_with_guid(guid: &str) -> String {
         generation_tool: format!("sixdof {}", env!("CARGO_PKG_VERSION")),
         naming: "flat",
         event_indicators: 0,
-        co_simulation: CoSimulationXml {
-            model_identifier: MODEL_IDENTIFIER,
-            needs_execution_tool: false,
-            variable_step: true,
-            interpolate_inputs: false,
-            max_output_derivative_order: 0,
-            asynchronous: false,
-            once_per_process: false,
-            no_memory_management: true,
-            get_set_state: true,
-            serialize_state: true,
-            directional_derivative: false,
-        },
-        units: UnitDefinitionsXml {
+        co_simulation: xml::CoSimulation::standard(MODEL_IDENTIFIER),
+        units: xml::UnitDefinitions {
             units: unit_definitions(),
         },
-        log_categories: LogCategoriesXml {
-            categories: LOG_CATEGORIES
-                .iter()
-                .map(|(name, description)| CategoryXml { name, description })
-                .collect(),
-        },
-        default_experiment: DefaultExperimentXml {
+        log_categories: xml::LogCategories::standard(),
+        default_experiment: xml::DefaultExperiment {
             start: 0.0,
             stop: DEFAULT_STOP_TIME,
             step: DEFAULT_STEP,
         },
-        model_variables: ModelVariablesXml {
+        model_variables: xml::ModelVariables {
             vars: vars
                 .iter()
                 .map(|v| {
                     let start = v.start();
-                    ScalarVariableXml {
+                    xml::ScalarVariable {
                         name: v.name,
                         vr: v.vr,
                         description: v.description,
@@ -760,22 +540,22 @@ fn xml_with_guid(guid: &str) -> String {
                             Causality::Input => None,
                         },
                         ty: match (v.ty, start) {
-                            (VarType::Real, Some(Value::Real(x))) => TypeXml::Real {
+                            (VarType::Real, Some(Value::Real(x))) => xml::TypeXml::Real {
                                 unit: v.unit,
                                 start: Some(x),
                             },
-                            (VarType::Real, _) => TypeXml::Real {
+                            (VarType::Real, _) => xml::TypeXml::Real {
                                 unit: v.unit,
                                 start: None,
                             },
                             (VarType::Integer, Some(Value::Integer(x))) => {
-                                TypeXml::Integer { start: Some(x) }
+                                xml::TypeXml::Integer { start: Some(x) }
                             }
                             (VarType::Boolean, Some(Value::Boolean(x))) => {
-                                TypeXml::Boolean { start: Some(x) }
+                                xml::TypeXml::Boolean { start: Some(x) }
                             }
                             (VarType::String, Some(Value::String(x))) => {
-                                TypeXml::String { start: Some(x) }
+                                xml::TypeXml::String { start: Some(x) }
                             }
                             (ty, s) => unreachable!("{}: start {s:?} for {ty:?}", v.name),
                         },
@@ -784,52 +564,23 @@ fn xml_with_guid(guid: &str) -> String {
                 .collect(),
         },
         model_structure: {
-            let outs: Vec<UnknownXml> = vars
+            let outs: Vec<usize> = vars
                 .iter()
                 .enumerate()
                 .filter(|(_, v)| v.causality == Causality::Output)
-                .map(|(i, _)| UnknownXml { index: i + 1 })
+                .map(|(i, _)| i + 1)
                 .collect();
-            let outs2 = outs.iter().map(|u| UnknownXml { index: u.index }).collect();
-            ModelStructureXml {
-                outputs: UnknownsXml { unknowns: outs },
-                initial_unknowns: UnknownsXml { unknowns: outs2 },
-            }
+            xml::ModelStructure::outputs(&outs)
         },
     };
-    let mut body = String::new();
-    let mut ser = quick_xml::se::Serializer::new(&mut body);
-    ser.indent(' ', 2);
-    md.serialize(ser).expect("model description serialises");
-    format!("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n{body}\n")
-}
-
-fn fnv1a64(bytes: &[u8], seed: u64) -> u64 {
-    let mut h = seed;
-    for b in bytes {
-        h ^= u64::from(*b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
+    xml::write(&md)
 }
 
 /// The GUID: a hash of the model description (variable table, capabilities, units) with a
 /// placeholder GUID, so any change to the interface changes it, and nothing else does.
 pub fn guid() -> &'static str {
     static G: OnceLock<String> = OnceLock::new();
-    G.get_or_init(|| {
-        let text = xml_with_guid(GUID_PLACEHOLDER);
-        let a = fnv1a64(text.as_bytes(), 0xcbf2_9ce4_8422_2325);
-        let b = fnv1a64(text.as_bytes(), 0x6c62_272e_07bb_0142);
-        format!(
-            "{{{:08x}-{:04x}-{:04x}-{:04x}-{:012x}}}",
-            a >> 32,
-            (a >> 16) & 0xffff,
-            a & 0xffff,
-            b >> 48,
-            b & 0xffff_ffff_ffff
-        )
-    })
+    G.get_or_init(|| xml::content_guid(&xml_with_guid(xml::GUID_PLACEHOLDER)))
 }
 
 /// The complete `modelDescription.xml`.

@@ -1,9 +1,10 @@
-//! Packaging of the FMU: `binaries/linux64/SixDof.so`, `modelDescription.xml` and
-//! `resources/` (the run-time data files of `data/` and the case files of `cases/`).
+//! Packaging of the FMUs: `SixDof.fmu` (`binaries/linux64/SixDof.so`, `modelDescription.xml`
+//! and `resources/`: the run-time data files of `data/` and the case files of `cases/`) and
+//! `GncController.fmu` (the example controller: library and model description only).
 //!
 //! [`package`] is plain file work (also used by the integration tests, which include
-//! `package.rs` directly and package the cdylib that `cargo test` just built); the binary
-//! `fmu-build` first builds the cdylib with cargo.
+//! `package.rs` directly and package the cdylibs that `cargo test` just built); the binary
+//! `fmu-build` first builds the cdylibs with cargo.
 
 mod package;
 pub use package::*;

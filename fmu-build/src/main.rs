@@ -1,12 +1,15 @@
 //! `cargo run --release -p fmu-build [-- --update-model-description] [--model-description-only] [--keep-debug]`
 //!
-//! Builds the `sixdof` cdylib (`cargo build --release --lib -p sixdof`) and writes
-//! `target/fmu/SixDof.fmu`. The model description packaged is generated from the variable
-//! table (`sixdof::variables`); the checked-in copy `modelDescription/modelDescription.xml`
-//! is compared with it (a warning here, a test failure in `cargo test`) and rewritten with
-//! `--update-model-description`. `--model-description-only` skips the build and the FMU.
-//! The packaged library has its debug information stripped (`objcopy --strip-debug`, when
-//! binutils is installed) unless `--keep-debug` is given.
+//! Builds the cdylibs of the dynamics FMU and of the example controller
+//! (`cargo build --release --lib -p sixdof -p gnc-controller-fmu`) and writes
+//! `target/fmu/SixDof.fmu` and `target/fmu/GncController.fmu`. The model descriptions packaged
+//! are generated from the variable tables (`sixdof::variables`, `gnc_controller`); the
+//! checked-in copies `modelDescription/modelDescription.xml` and
+//! `gnc-controller/modelDescription.xml` are compared with them (a warning here, a test
+//! failure in `cargo test`) and rewritten with `--update-model-description`.
+//! `--model-description-only` skips the build and the FMUs. The packaged libraries have their
+//! debug information stripped (`objcopy --strip-debug`, when binutils is installed) unless
+//! `--keep-debug` is given.
 
 use anyhow::{bail, Context, Result};
 use std::path::{Path, PathBuf};
@@ -50,20 +53,30 @@ fn run() -> Result<()> {
         }
     }
     let root = workspace_root();
-    let xml = sixdof::variables::model_description_xml();
-    let checked_in = root.join("modelDescription/modelDescription.xml");
-    let current = std::fs::read_to_string(&checked_in).unwrap_or_default();
-    if current != xml {
-        if update {
-            std::fs::create_dir_all(checked_in.parent().unwrap())?;
-            std::fs::write(&checked_in, &xml)
-                .with_context(|| format!("cannot write {}", checked_in.display()))?;
-            eprintln!("fmu-build: updated {}", checked_in.display());
-        } else {
-            eprintln!(
-                "fmu-build: warning: {} differs from the generated model description; rerun with --update-model-description",
-                checked_in.display()
-            );
+    let descriptions = [
+        (
+            root.join("modelDescription/modelDescription.xml"),
+            sixdof::variables::model_description_xml(),
+        ),
+        (
+            root.join("gnc-controller/modelDescription.xml"),
+            gnc_controller::model_description_xml(),
+        ),
+    ];
+    for (checked_in, xml) in &descriptions {
+        let current = std::fs::read_to_string(checked_in).unwrap_or_default();
+        if current != *xml {
+            if update {
+                std::fs::create_dir_all(checked_in.parent().unwrap())?;
+                std::fs::write(checked_in, xml)
+                    .with_context(|| format!("cannot write {}", checked_in.display()))?;
+                eprintln!("fmu-build: updated {}", checked_in.display());
+            } else {
+                eprintln!(
+                    "fmu-build: warning: {} differs from the generated model description; rerun with --update-model-description",
+                    checked_in.display()
+                );
+            }
         }
     }
     if md_only {
@@ -71,50 +84,60 @@ fn run() -> Result<()> {
     }
 
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let args = [
+        "build",
+        "--release",
+        "--lib",
+        "-p",
+        "sixdof",
+        "-p",
+        "gnc-controller-fmu",
+    ];
     let status = Command::new(&cargo)
         .current_dir(&root)
-        .args(["build", "--release", "--lib", "-p", "sixdof"])
+        .args(args)
         .status()
         .context("cannot run cargo")?;
     if !status.success() {
-        bail!("cargo build --release --lib -p sixdof failed ({status})");
+        bail!("cargo {} failed ({status})", args.join(" "));
     }
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
-    let lib = target.join("release").join(format!(
-        "{}sixdof{}",
-        std::env::consts::DLL_PREFIX,
-        std::env::consts::DLL_SUFFIX
-    ));
-    let out = target.join("fmu").join("SixDof.fmu");
-    let lib = if keep_debug {
-        lib
-    } else {
-        strip_debug(&lib, &target.join("fmu"))
+    let release = target.join("release");
+    let fmu_dir = target.join("fmu");
+    let controller = fmu_build::PackageInputs {
+        model_identifier: gnc_controller::MODEL_IDENTIFIER,
+        shared_library: release.join(fmu_build::cdylib_name("gnc-controller-fmu")),
+        resources: Vec::new(),
+        model_description: gnc_controller::model_description_xml(),
     };
-    let packaged = fmu_build::package(
-        &fmu_build::PackageInputs {
-            shared_library: lib.clone(),
-            data_dir: root.join("data"),
-            cases_dir: root.join("cases"),
-            model_description: xml,
-        },
-        &out,
-    );
-    if lib.starts_with(target.join("fmu")) {
-        let _ = std::fs::remove_file(&lib);
+    let dynamics =
+        fmu_build::PackageInputs::sixdof(release.join(fmu_build::cdylib_name("sixdof")), &root);
+    for mut inputs in [dynamics, controller] {
+        let out = fmu_dir.join(format!("{}.fmu", inputs.model_identifier));
+        let lib = inputs.shared_library.clone();
+        if !keep_debug {
+            inputs.shared_library = strip_debug(&lib, &fmu_dir, inputs.model_identifier);
+        }
+        let packaged = fmu_build::package(&inputs, &out);
+        if inputs.shared_library.starts_with(&fmu_dir) {
+            let _ = std::fs::remove_file(&inputs.shared_library);
+        }
+        packaged?;
+        println!("{}", out.display());
     }
-    packaged?;
-    println!("{}", out.display());
     Ok(())
 }
 
 /// A copy of the library without debug information, or the library itself when objcopy is
 /// not available.
-fn strip_debug(lib: &Path, dir: &Path) -> PathBuf {
+fn strip_debug(lib: &Path, dir: &Path, model_identifier: &str) -> PathBuf {
     let _ = std::fs::create_dir_all(dir);
-    let stripped = dir.join(format!("SixDof-stripped-{}.so", std::process::id()));
+    let stripped = dir.join(format!(
+        "{model_identifier}-stripped-{}.so",
+        std::process::id()
+    ));
     match Command::new("objcopy")
         .arg("--strip-debug")
         .arg(lib)

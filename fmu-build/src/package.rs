@@ -1,5 +1,6 @@
-// Packaging of SixDof.fmu. Kept free of crate-local paths so the integration tests can
-// `#[path]`-include it (they need only `anyhow`, `zip` and `sixdof`).
+// Packaging of the workspace's FMUs (SixDof.fmu, GncController.fmu). Kept free of crate-local
+// paths so the integration tests can `#[path]`-include it (they need only `anyhow`, `zip` and
+// `sixdof`).
 
 use anyhow::{bail, Context, Result};
 use std::io::Write;
@@ -16,16 +17,57 @@ pub fn platform_folder() -> &'static str {
     }
 }
 
-/// What goes into the FMU.
+/// A folder whose regular files (those with extension `ext`, if given) go to
+/// `resources/<into>/` (`into` empty: `resources/`).
+pub struct ResourceDir {
+    pub dir: PathBuf,
+    pub into: &'static str,
+    pub ext: Option<&'static str>,
+}
+
+/// What goes into an FMU.
 pub struct PackageInputs {
-    /// The cdylib (`libsixdof.so`).
+    /// `modelIdentifier`: the library is `binaries/<platform>/<modelIdentifier>.so`.
+    pub model_identifier: &'static str,
+    /// The cdylib (`libsixdof.so`, `libgnc_controller_fmu.so`).
     pub shared_library: PathBuf,
-    /// `data/`: every regular file is copied to `resources/`.
-    pub data_dir: PathBuf,
-    /// `cases/`: every `*.toml` is copied to `resources/cases/`.
-    pub cases_dir: PathBuf,
+    pub resources: Vec<ResourceDir>,
     /// The `modelDescription.xml` text.
     pub model_description: String,
+}
+
+impl PackageInputs {
+    /// SixDof.fmu: `data/` into `resources/`, the case files `cases/*.toml` into
+    /// `resources/cases/`.
+    pub fn sixdof(shared_library: PathBuf, root: &Path) -> Self {
+        Self {
+            model_identifier: sixdof::variables::MODEL_IDENTIFIER,
+            shared_library,
+            resources: vec![
+                ResourceDir {
+                    dir: root.join("data"),
+                    into: "",
+                    ext: None,
+                },
+                ResourceDir {
+                    dir: root.join("cases"),
+                    into: "cases",
+                    ext: Some("toml"),
+                },
+            ],
+            model_description: sixdof::variables::model_description_xml(),
+        }
+    }
+}
+
+/// File name of a workspace cdylib (`libsixdof.so` for crate `sixdof`).
+pub fn cdylib_name(crate_name: &str) -> String {
+    format!(
+        "{}{}{}",
+        std::env::consts::DLL_PREFIX,
+        crate_name.replace('-', "_"),
+        std::env::consts::DLL_SUFFIX
+    )
 }
 
 fn sorted_files(dir: &Path, ext: Option<&str>) -> Result<Vec<PathBuf>> {
@@ -71,17 +113,20 @@ pub fn package(inputs: &PackageInputs, out: &Path) -> Result<()> {
             &format!(
                 "binaries/{}/{}.so",
                 platform_folder(),
-                sixdof::variables::MODEL_IDENTIFIER
+                inputs.model_identifier
             ),
             &lib,
         )?;
-        for p in sorted_files(&inputs.data_dir, None)? {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            add(&format!("resources/{name}"), &std::fs::read(&p)?)?;
-        }
-        for p in sorted_files(&inputs.cases_dir, Some("toml"))? {
-            let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            add(&format!("resources/cases/{name}"), &std::fs::read(&p)?)?;
+        for r in &inputs.resources {
+            for p in sorted_files(&r.dir, r.ext)? {
+                let name = p.file_name().unwrap().to_string_lossy().into_owned();
+                let entry = if r.into.is_empty() {
+                    format!("resources/{name}")
+                } else {
+                    format!("resources/{}/{name}", r.into)
+                };
+                add(&entry, &std::fs::read(&p)?)?;
+            }
         }
         zip.finish()?.flush()?;
     }

@@ -11,52 +11,11 @@ use crate::variables::{self, Access, Causality, Value, VarType, Variable};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
-/// States of the FMI 2.0 co-simulation state machine (stepInProgress and stepCanceled never
-/// occur: the FMU computes synchronously).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Phase {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-    Fatal,
-}
-
-/// FMI status codes, as in `fmi2Status`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Status {
-    Ok,
-    Warning,
-    Discard,
-    Error,
-    Fatal,
-}
-
-/// Why a call failed: the status to return and the message to log.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Failure {
-    pub status: Status,
-    pub message: String,
-}
-
-impl Failure {
-    pub fn error(message: impl Into<String>) -> Self {
-        Self {
-            status: Status::Error,
-            message: message.into(),
-        }
-    }
-    pub fn discard(message: impl Into<String>) -> Self {
-        Self {
-            status: Status::Discard,
-            message: message.into(),
-        }
-    }
-}
-
-pub type CallResult<T> = Result<T, Failure>;
+use fmi2_export::{kind_name, Fmi2Instance};
+pub use fmi2_export::{
+    CallResult, Failure, LogSink, Phase, Status, KIND_DO_STEP_STATUS, KIND_LAST_SUCCESSFUL_TIME,
+    KIND_PENDING_STATUS, KIND_TERMINATED,
+};
 
 /// The parameter values set by the master (everything else keeps the scenario's value).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -115,9 +74,9 @@ pub struct SavedState {
     pub sim: Option<(String, Snapshot)>,
 }
 
-/// An FMU state as handed to the master (`fmi2FMUstate` points to one).
+/// An FMU state as handed to the master (`fmi2FMUstate` points to one, boxed with a magic
+/// number by the export layer).
 pub struct FmuState {
-    magic: u64,
     pub saved: SavedState,
     /// In-memory copy of the simulation (absent after deserialization: rebuilt on set).
     pub sim: Option<Simulation>,
@@ -125,18 +84,6 @@ pub struct FmuState {
 
 const STATE_MAGIC: u64 = 0x5349_5844_4f46_5354; // "SIXDOFST"
 const INSTANCE_MAGIC: u64 = 0x5349_5844_4f46_494e; // "SIXDOFIN"
-
-impl FmuState {
-    pub fn is_valid(&self) -> bool {
-        self.magic == STATE_MAGIC
-    }
-    pub fn invalidate(&mut self) {
-        self.magic = 0;
-    }
-}
-
-/// Logger of the master: a closure over the C callback (or a test sink).
-pub type LogSink = Box<dyn Fn(Status, &str, &str) + Send>;
 
 pub struct Instance {
     magic: u64,
@@ -190,45 +137,14 @@ impl Instance {
     /// (unless fmi2SetDebugLogging enabled a category list without their category); the call
     /// trace only with debug logging on and `logAll`.
     pub fn log(&self, status: Status, message: &str) {
-        let category = match status {
-            Status::Ok => "logAll",
-            Status::Warning => "logStatusWarning",
-            Status::Discard => "logStatusDiscard",
-            Status::Error | Status::Fatal => "logStatusError",
-        };
-        let enabled = if status == Status::Ok {
-            self.logging_on
-                && (self.categories.is_empty() || self.categories.iter().any(|c| c == "logAll"))
-        } else {
-            self.categories.is_empty()
-                || self
-                    .categories
-                    .iter()
-                    .any(|c| c == category || c == "logAll")
-        };
-        if enabled {
+        if let Some(category) = fmi2_export::log_category(status, self.logging_on, &self.categories)
+        {
             (self.log_sink)(status, category, message);
         }
     }
 
     fn require(&self, fname: &str, allowed: &[Phase]) -> CallResult<()> {
-        if allowed.contains(&self.phase) {
-            Ok(())
-        } else {
-            Err(Failure::error(format!(
-                "not allowed in state {:?} (allowed in: {})",
-                self.phase,
-                allowed
-                    .iter()
-                    .map(|p| format!("{p:?}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )))
-            .map_err(|f: Failure| Failure {
-                message: format!("{fname} {}", f.message),
-                ..f
-            })
-        }
+        fmi2_export::require_phase(fname, self.phase, allowed)
     }
 
     /// FMI time of the simulation time `t`.
@@ -296,18 +212,7 @@ impl Instance {
                 "fmi2SetDebugLogging not allowed in state Fatal",
             ));
         }
-        for c in categories {
-            if !variables::LOG_CATEGORIES.iter().any(|(n, _)| n == c) {
-                return Err(Failure::error(format!(
-                    "fmi2SetDebugLogging: unknown log category '{c}' (known: {})",
-                    variables::LOG_CATEGORIES
-                        .iter()
-                        .map(|(n, _)| *n)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )));
-            }
-        }
+        fmi2_export::check_log_categories(categories)?;
         self.logging_on = on;
         self.categories = categories.to_vec();
         Ok(Status::Ok)
@@ -655,24 +560,43 @@ impl Instance {
             )));
         }
         let inputs = self.external_inputs();
+        let target_fmi = ccp - self.start_time + h;
         let sim = self.sim.as_mut().expect("StepComplete has a simulation");
-        if !sim.is_adaptive() {
-            let step = sim.step_size();
-            let n = h / step;
-            if (n - n.round()).abs() > 1e-9 * n.max(1.0) || n.round() < 1.0 {
-                return Err(Failure::error(format!(
-                    "{f}: communicationStepSize {h} s is not a multiple of the integration step {step} s (parameter integrationStep_s)"
-                )));
-            }
-        }
         sim.inputs = inputs;
-        let target = sim.time_s() + h;
         self.outputs_cache = None;
-        if let Err(e) = sim.advance_to(target) {
+        let failed = |e: crate::simulation::SimError| {
+            Failure::error(format!("{f}: step from {ccp} s failed: {e}"))
+        };
+        if sim.is_adaptive() {
+            let target = sim.time_s() + h;
+            return sim.advance_to(target).map(|_| Status::Ok).map_err(failed);
+        }
+        // RK4. A communication step that is a multiple of the integration step, from a time
+        // on the step grid, takes exactly that many steps (bit-identical to the library run).
+        // Any other step of at least one integration step takes full steps from the current
+        // time and one final partial step landing exactly on the communication point; the
+        // inputs are held over all of them.
+        let step = sim.step_size();
+        let n = h / step;
+        let multiple = (n - n.round()).abs() <= 1e-9 * n.max(1.0) && n.round() >= 1.0;
+        let t0 = sim.time_s();
+        let on_grid = t0 == (t0 / step).round() * step;
+        if multiple && on_grid {
+            let target = t0 + h;
+            return sim.advance_to(target).map(|_| Status::Ok).map_err(failed);
+        }
+        if n < 1.0 - 1e-9 {
             return Err(Failure::error(format!(
-                "{f}: step from {ccp} s failed: {e}"
+                "{f}: communicationStepSize {h} s is not a multiple of the integration step {step} s and is shorter than it: a communication step must contain at least one integration step (lower the parameter integrationStep_s)"
             )));
         }
+        let target = target_fmi;
+        let mut k = 1.0;
+        while t0 + k * step < target - 1e-9 * step {
+            sim.advance_partial_to(t0 + k * step).map_err(failed)?;
+            k += 1.0;
+        }
+        sim.advance_partial_to(target).map_err(failed)?;
         Ok(Status::Ok)
     }
 
@@ -727,7 +651,6 @@ impl Instance {
         self.require(fname, &Self::STATE_PHASES)?;
         let sim = self.sim.clone();
         Ok(FmuState {
-            magic: STATE_MAGIC,
             saved: SavedState {
                 guid: variables::guid().to_string(),
                 phase: self.phase,
@@ -787,25 +710,116 @@ impl Instance {
                 variables::guid()
             )));
         }
-        Ok(FmuState {
-            magic: STATE_MAGIC,
-            saved,
-            sim: None,
-        })
+        Ok(FmuState { saved, sim: None })
     }
 }
 
-pub const KIND_DO_STEP_STATUS: u32 = 0;
-pub const KIND_PENDING_STATUS: u32 = 1;
-pub const KIND_LAST_SUCCESSFUL_TIME: u32 = 2;
-pub const KIND_TERMINATED: u32 = 3;
+impl Fmi2Instance for Instance {
+    type State = FmuState;
+    const STATE_MAGIC: u64 = STATE_MAGIC;
+    const NEEDS_RESOURCES: bool = true;
 
-fn kind_name(kind: u32) -> String {
-    match kind {
-        KIND_DO_STEP_STATUS => "fmi2DoStepStatus".into(),
-        KIND_PENDING_STATUS => "fmi2PendingStatus".into(),
-        KIND_LAST_SUCCESSFUL_TIME => "fmi2LastSuccessfulTime".into(),
-        KIND_TERMINATED => "fmi2Terminated".into(),
-        k => format!("{k} (unknown)"),
+    fn guid() -> &'static str {
+        variables::guid()
+    }
+    fn instantiate(
+        name: &str,
+        resources: std::path::PathBuf,
+        logging_on: bool,
+        sink: LogSink,
+    ) -> Self {
+        Instance::new(name, DataDir(resources), logging_on, sink)
+    }
+    fn is_valid(&self) -> bool {
+        Instance::is_valid(self)
+    }
+    fn invalidate(&mut self) {
+        Instance::invalidate(self)
+    }
+    fn name(&self) -> &str {
+        &self.name
+    }
+    fn phase(&self) -> Phase {
+        self.phase
+    }
+    fn set_phase(&mut self, phase: Phase) {
+        self.phase = phase;
+    }
+    fn log(&self, status: Status, message: &str) {
+        Instance::log(self, status, message)
+    }
+    fn string_buf(&mut self) -> &mut Vec<std::ffi::CString> {
+        &mut self.string_buf
+    }
+    fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> CallResult<Status> {
+        Instance::set_debug_logging(self, on, categories)
+    }
+    fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> CallResult<Status> {
+        Instance::setup_experiment(self, tolerance, start, stop)
+    }
+    fn enter_initialization_mode(&mut self) -> CallResult<Status> {
+        Instance::enter_initialization_mode(self)
+    }
+    fn exit_initialization_mode(&mut self) -> CallResult<Status> {
+        Instance::exit_initialization_mode(self)
+    }
+    fn terminate(&mut self) -> CallResult<Status> {
+        Instance::terminate(self)
+    }
+    fn reset(&mut self) -> CallResult<Status> {
+        Instance::reset(self)
+    }
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult<Status> {
+        Instance::get_real(self, vrs, out)
+    }
+    fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> CallResult<Status> {
+        Instance::get_integer(self, vrs, out)
+    }
+    fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> CallResult<Status> {
+        Instance::get_boolean(self, vrs, out)
+    }
+    fn get_string(&mut self, vrs: &[u32]) -> CallResult<Vec<String>> {
+        Instance::get_string(self, vrs)
+    }
+    fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> CallResult<Status> {
+        Instance::set_real(self, vrs, vals)
+    }
+    fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> CallResult<Status> {
+        Instance::set_integer(self, vrs, vals)
+    }
+    fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> CallResult<Status> {
+        Instance::set_boolean(self, vrs, vals)
+    }
+    fn set_string(&mut self, vrs: &[u32], vals: &[String]) -> CallResult<Status> {
+        Instance::set_string(self, vrs, vals)
+    }
+    fn do_step(&mut self, ccp: f64, h: f64) -> CallResult<Status> {
+        Instance::do_step(self, ccp, h)
+    }
+    fn get_status(&self, fname: &str, kind: u32) -> CallResult<Status> {
+        Instance::get_status(self, fname, kind)
+    }
+    fn get_real_status(&self, kind: u32) -> CallResult<f64> {
+        Instance::get_real_status(self, kind)
+    }
+    fn get_boolean_status(&self, kind: u32) -> CallResult<bool> {
+        Instance::get_boolean_status(self, kind)
+    }
+    fn get_state(&self, fname: &str) -> CallResult<FmuState> {
+        Instance::get_state(self, fname)
+    }
+    fn set_state(&mut self, st: &FmuState) -> CallResult<Status> {
+        Instance::set_state(self, st)
+    }
+    fn serialize_state(st: &FmuState) -> Vec<u8> {
+        Instance::serialize_state(st)
+    }
+    fn deserialize_state(&self, bytes: &[u8]) -> CallResult<FmuState> {
+        Instance::deserialize_state(self, bytes)
     }
 }

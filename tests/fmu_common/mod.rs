@@ -1,6 +1,8 @@
-//! Shared by the tests/fmu_*.rs integration tests: packages the FMU once per process (and
-//! under a file lock across processes) from the cdylib that this `cargo test` run built, at
-//! `<target>/fmu/SixDof.fmu`, and helpers for the FMU's log messages.
+//! Shared by the tests/fmu_*.rs and closed_loop.rs integration tests: packages the FMUs once
+//! per process (and under a file lock across processes) from the cdylibs that this
+//! `cargo test` run built, at `<target>/fmu/SixDof.fmu` and `<target>/fmu/GncController.fmu`
+//! (the controller's cdylib is built because `gnc-controller-fmu` is a dev-dependency), and
+//! helpers for the FMU's log messages.
 #![allow(dead_code)]
 
 #[path = "../../fmu-build/src/package.rs"]
@@ -24,47 +26,59 @@ fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The packaged FMU, built from the cdylib `cargo test` just compiled along with the rlib
-/// (the lib target is both), so it is never stale.
+/// The cdylib `crate_name` of this test run's profile (dependencies' and the package's own
+/// lie in deps/; the package's is uplifted to <profile>/ only when the library itself is the
+/// build's target).
+fn cdylib(crate_name: &str) -> PathBuf {
+    let dir = profile_dir();
+    let name = package::cdylib_name(crate_name);
+    [dir.join("deps").join(&name), dir.join(&name)]
+        .into_iter()
+        .find(|p| p.is_file())
+        .unwrap_or_else(|| {
+            panic!(
+                "{name} missing in {}: the {crate_name} cdylib should be built with the tests",
+                dir.display()
+            )
+        })
+}
+
+/// Packages `inputs` to `<target>/fmu/<modelIdentifier>.fmu`, serialised with other test
+/// processes packaging at the same time.
+fn package_locked(inputs: package::PackageInputs) -> PathBuf {
+    let out_dir = profile_dir().parent().unwrap().join("fmu");
+    std::fs::create_dir_all(&out_dir).unwrap();
+    let out = out_dir.join(format!("{}.fmu", inputs.model_identifier));
+    let lock = std::fs::File::create(out_dir.join(".package.lock")).unwrap();
+    lock.lock().unwrap();
+    package::package(&inputs, &out).expect("packaging the FMU");
+    lock.unlock().unwrap();
+    out
+}
+
+/// The packaged dynamics FMU, built from the cdylib `cargo test` just compiled along with the
+/// rlib (the lib target is both), so it is never stale.
 pub fn fmu_path() -> &'static Path {
     static P: OnceLock<PathBuf> = OnceLock::new();
     P.get_or_init(|| {
-        let dir = profile_dir();
-        let name = format!(
-            "{}sixdof{}",
-            std::env::consts::DLL_PREFIX,
-            std::env::consts::DLL_SUFFIX
-        );
-        // The cdylib compiled with the rlib this test links lies in deps/ (it is uplifted to
-        // <profile>/ only when the library itself is the build's target).
-        let lib = [dir.join("deps").join(&name), dir.join(&name)]
-            .into_iter()
-            .find(|p| p.is_file())
-            .unwrap_or_else(|| {
-                panic!(
-                    "{name} missing in {}: the sixdof cdylib should be built with the tests",
-                    dir.display()
-                )
-            });
-        let out_dir = dir.parent().unwrap().join("fmu");
-        std::fs::create_dir_all(&out_dir).unwrap();
-        let out = out_dir.join("SixDof.fmu");
-        // Serialise with other test processes packaging at the same time.
-        let lock = std::fs::File::create(out_dir.join(".package.lock")).unwrap();
-        lock.lock().unwrap();
-        let root = workspace_root();
-        package::package(
-            &package::PackageInputs {
-                shared_library: lib,
-                data_dir: root.join("data"),
-                cases_dir: root.join("cases"),
-                model_description: sixdof::variables::model_description_xml(),
-            },
-            &out,
-        )
-        .expect("packaging the FMU");
-        lock.unlock().unwrap();
-        out
+        package_locked(package::PackageInputs::sixdof(
+            cdylib("sixdof"),
+            &workspace_root(),
+        ))
+    })
+}
+
+/// The packaged controller FMU (`GncController.fmu`), from the `gnc-controller-fmu` cdylib of
+/// this test run.
+pub fn controller_fmu_path() -> &'static Path {
+    static P: OnceLock<PathBuf> = OnceLock::new();
+    P.get_or_init(|| {
+        package_locked(package::PackageInputs {
+            model_identifier: gnc_controller::MODEL_IDENTIFIER,
+            shared_library: cdylib("gnc-controller-fmu"),
+            resources: Vec::new(),
+            model_description: gnc_controller::model_description_xml(),
+        })
     })
 }
 
