@@ -7,6 +7,7 @@
 pub mod analytic;
 pub mod atmosphere;
 pub mod attitude;
+pub mod closed_loop;
 pub mod drag;
 pub mod dynamics;
 pub mod ephemeris;

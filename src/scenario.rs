@@ -581,6 +581,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("10C", include_str!("../cases/10C.toml")),
     ("10D", include_str!("../cases/10D.toml")),
     ("FULL", include_str!("../cases/FULL.toml")),
+    ("closed-loop", include_str!("../cases/closed-loop.toml")),
 ];
 
 /// Look up an embedded case by id (case-insensitive).
@@ -602,7 +603,8 @@ mod tests {
             let sc = case(id).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(sc.name, *id);
         }
-        assert_eq!(CASES.len(), 29); // 26 NESC cases + FULL is one of them; 8A/8B-station extra
+        // 26 NESC cases + FULL is one of them; 8A/8B-station extra; closed-loop (issue 10)
+        assert_eq!(CASES.len(), 30);
     }
 
     #[test]
