@@ -295,6 +295,20 @@ pub struct ThirdBodySpec {
     pub moon: bool,
     /// Ephemeris file name in the data directory.
     pub ephemeris: String,
+    /// Which Sun/Moon gravitational parameters go with it.
+    pub gm: ThirdBodyGm,
+}
+
+/// Source of the Sun and Moon gravitational parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ThirdBodyGm {
+    /// The reference simulation's own constants (JEOD: Sun 1.32712440e20, Moon 4.902801076e12),
+    /// the default for the NESC cases.
+    Reference,
+    /// The ephemeris file's constants (DE405: GMS, GMB/(1+EMRAT)); they differ from the
+    /// reference's by 1.4e-10 (Sun) and 1.0e-7 (Moon) relative.
+    Ephemeris,
 }
 
 impl Default for ThirdBodySpec {
@@ -303,6 +317,7 @@ impl Default for ThirdBodySpec {
             sun: false,
             moon: false,
             ephemeris: "de405_1990_2060.bin".into(),
+            gm: ThirdBodyGm::Reference,
         }
     }
 }

@@ -22,7 +22,7 @@ use crate::outputs::Outputs;
 use crate::rnp::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
 use crate::scenario::{
     AtmosphereModelKind, GravityModelKind, IntegratorKind, LoadFrame, LoadKind, Scenario,
-    ScenarioError, Scheduling,
+    ScenarioError, Scheduling, ThirdBodyGm,
 };
 use crate::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use crate::time::TimeModel;
@@ -128,6 +128,8 @@ struct Models {
     ephemeris: Option<Arc<Ephemeris>>,
     sun: bool,
     moon: bool,
+    gm_sun: f64,
+    gm_moon: f64,
     atmosphere: Option<Atmosphere>,
     /// Cd·A/m, m²/kg, when drag is on.
     drag_cda_over_m: Option<f64>,
@@ -168,6 +170,12 @@ pub struct Simulation {
     warnings: Vec<String>,
     warned: Vec<WarningKind>,
     pub inputs: ExternalInputs,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum StepKind {
+    Rk4 { dt: f64 },
+    Adaptive { t_limit: f64 },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -235,6 +243,10 @@ impl Simulation {
         } else {
             None
         };
+        let (gm_sun, gm_moon) = match (&ephemeris, sc.third_body.gm) {
+            (Some(e), ThirdBodyGm::Ephemeris) => (e.gm_sun_m3_s2(), e.gm_moon_m3_s2()),
+            _ => (JEOD_GM_SUN_M3_S2, JEOD_GM_MOON_M3_S2),
+        };
         let atmosphere = match sc.atmosphere.model {
             AtmosphereModelKind::None => None,
             AtmosphereModelKind::Met => Some(Atmosphere::Met {
@@ -260,6 +272,8 @@ impl Simulation {
             ephemeris,
             sun: sc.third_body.sun,
             moon: sc.third_body.moon,
+            gm_sun,
+            gm_moon,
             atmosphere,
             drag_cda_over_m,
             gg_torque: sc.gravity.gravity_gradient_torque,
@@ -447,29 +461,44 @@ impl Simulation {
     /// Advances one integration step (RK4: exactly h; adaptive: one accepted step, not past
     /// `t_limit`).
     fn step_once(&mut self, t_limit: f64) -> Result<(), SimError> {
+        if self.adaptive.is_some() {
+            return self.integrate_step(StepKind::Adaptive { t_limit });
+        }
+        let t1 = (self.step_index + 1) as f64 * self.h;
+        self.integrate_step(StepKind::Rk4 { dt: self.h })?;
+        self.step_index += 1;
+        self.t = t1;
+        Ok(())
+    }
+
+    /// One integration step from the current state with the quantities held at its start,
+    /// followed by the quaternion renormalisation and the finiteness check; sets `self.t` to
+    /// the step's end (RK4 callers may snap it to the grid afterwards).
+    fn integrate_step(&mut self, kind: StepKind) -> Result<(), SimError> {
         let t0 = self.t;
         let mut ctx = self.step_context(t0)?;
         let y = self.state.to_vec();
         let models = &self.models;
         let scratch = &mut self.scratch;
-        let (t1, mut y1) = if let Some((mut bs, h_try)) = self.adaptive.take() {
-            let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
-            let (t1, y1, h_next) = bs.step(&mut f, t0, &y, h_try, t_limit);
-            self.adaptive = Some((bs, h_next));
-            (
-                if (t_limit - t1).abs() < 1e-9 {
-                    t_limit
-                } else {
-                    t1
-                },
-                y1,
-            )
-        } else {
-            let h = self.h;
-            let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
-            let y1 = rk4_step(&mut f, t0, &y, h);
-            self.step_index += 1;
-            (self.step_index as f64 * h, y1)
+        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
+        let (t1, mut y1) = match (kind, self.adaptive.take()) {
+            (StepKind::Adaptive { t_limit }, Some((mut bs, h_try))) => {
+                let (t1, y1, h_next) = bs.step(&mut f, t0, &y, h_try, t_limit);
+                self.adaptive = Some((bs, h_next));
+                (
+                    if (t_limit - t1).abs() < 1e-9 {
+                        t_limit
+                    } else {
+                        t1
+                    },
+                    y1,
+                )
+            }
+            (StepKind::Rk4 { dt }, None) => (t0 + dt, rk4_step(&mut f, t0, &y, dt)),
+            (_, a) => {
+                self.adaptive = a;
+                unreachable!("step kind matches the integrator by construction")
+            }
         };
         // Keep the quaternion on the unit sphere (RK4 drifts off it at O(h⁵) per step).
         let n = (y1[6] * y1[6] + y1[7] * y1[7] + y1[8] * y1[8] + y1[9] * y1[9]).sqrt();
@@ -546,21 +575,7 @@ impl Simulation {
                 ),
             });
         }
-        let mut ctx = self.step_context(t0)?;
-        let y = self.state.to_vec();
-        let models = &self.models;
-        let scratch = &mut self.scratch;
-        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
-        let mut y1 = rk4_step(&mut f, t0, &y, dt);
-        let n = (y1[6] * y1[6] + y1[7] * y1[7] + y1[8] * y1[8] + y1[9] * y1[9]).sqrt();
-        for k in 6..10 {
-            y1[k] /= n;
-        }
-        let st = BodyState::from_vec(&y1);
-        if !st.is_finite() {
-            return Err(SimError::NonFinite { t: target });
-        }
-        self.state = st;
+        self.integrate_step(StepKind::Rk4 { dt })?;
         let k = (target / h).round();
         if (target - k * h).abs() <= 1e-9 * h {
             self.step_index = k as u64;
@@ -791,10 +806,10 @@ impl Models {
         // TT stands in for TDB (see the ephemeris module for the size of that approximation).
         if let Some(sm) = &memo.sun_moon {
             if self.sun {
-                grav += third_body_accel(r, &sm.sun_pos_m, JEOD_GM_SUN_M3_S2);
+                grav += third_body_accel(r, &sm.sun_pos_m, self.gm_sun);
             }
             if self.moon {
-                grav += third_body_accel(r, &sm.moon_pos_m, JEOD_GM_MOON_M3_S2);
+                grav += third_body_accel(r, &sm.moon_pos_m, self.gm_moon);
             }
         }
         let t_body = state.t_j2000_to_body();

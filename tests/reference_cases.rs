@@ -212,3 +212,22 @@ fn case_4_integration_error_against_adaptive_run() {
     eprintln!("4: RK4 (32 Hz) vs Bulirsch-Stoer (rtol 1e-14): max |dr| = {dr:.3e} m");
     assert!(dr < 1e-4, "{dr}");
 }
+
+#[test]
+fn case_4_third_body_gm_choice_is_a_small_effect() {
+    // The reference's Sun/Moon μ against DE405's own: 1.4e-10 and 1.0e-7 relative apart, so the
+    // trajectories differ by well under a millimetre over 8 h (the tidal acceleration is
+    // ~1e-6 m/s²), yet the option is live.
+    let sc = scenario::case("4").unwrap();
+    let a = run(&sc);
+    let mut eph = sc.clone();
+    eph.third_body.gm = sixdof::scenario::ThirdBodyGm::Ephemeris;
+    let b = run(&eph);
+    let dr = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| (Vec3::from(x.r_j2000_m) - Vec3::from(y.r_j2000_m)).norm())
+        .fold(0.0, f64::max);
+    eprintln!("4: reference vs DE405 Sun/Moon GM: max |dr| = {dr:.3e} m");
+    assert!(dr > 0.0 && dr < 1e-3, "{dr}");
+}

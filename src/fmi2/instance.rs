@@ -540,7 +540,21 @@ impl Instance {
 
     // --- stepping ---------------------------------------------------------------------------
 
+    /// fmi2DoStep; the simulation's new warnings (e.g. an altitude above the atmosphere
+    /// model's range, reported once per run) go to the logger with status fmi2Warning, and the
+    /// step still returns fmi2OK: the run continues as documented in the warning.
     pub fn do_step(&mut self, ccp: f64, h: f64) -> CallResult<Status> {
+        let before = self.sim.as_ref().map_or(0, |s| s.warnings().len());
+        let result = self.do_step_inner(ccp, h);
+        if let Some(sim) = &self.sim {
+            for w in &sim.warnings()[before.min(sim.warnings().len())..] {
+                self.log(Status::Warning, &format!("fmi2DoStep: {w}"));
+            }
+        }
+        result
+    }
+
+    fn do_step_inner(&mut self, ccp: f64, h: f64) -> CallResult<Status> {
         let f = "fmi2DoStep";
         self.require(f, &[Phase::StepComplete])?;
         if !(ccp.is_finite() && h.is_finite()) {
