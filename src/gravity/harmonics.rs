@@ -75,21 +75,23 @@ pub struct GravitySample {
     pub gradient_nonspherical: Option<Mat3>,
 }
 
-/// Per-(n, m) precomputed data.
-#[derive(Debug, Clone, Copy, Default)]
-struct Term {
-    c: f64,
-    s: f64,
-    /// Column recursion `Ā_nm = a·u·Ā_{n−1,m} − b·Ā_{n−2,m}` (for m < n).
-    a: f64,
-    b: f64,
-    /// `Ā'_nm = alpha·Ā_{n,m+1}`.
-    alpha: f64,
-    /// `Ā''_nm = alpha2·Ā_{n,m+2}`.
-    alpha2: f64,
-}
+/// Coefficient products of one `(n, m)` term (`m ≤ order`, `n ≥ 2`), each as a
+/// `(C̄ ×, S̄ ×)` pair: the weights of the degree sums are folded into the coefficients once at
+/// construction. Pairs, in order (the first three are all the acceleration needs):
+/// `(C̄, S̄)`, `(n + 1)(C̄, S̄)`, `α_nm (C̄, S̄)` (`Ā'_nm = α_nm Ā_{n,m+1}`),
+/// `(n + 1)(n + 2)(C̄, S̄)`, `(n + 2) α_nm (C̄, S̄)`, `α_nm α_{n,m+1} (C̄, S̄)`
+/// (`Ā''_nm = α_nm α_{n,m+1} Ā_{n,m+2}`).
+type Coef = [f64; N_LANES];
+/// Lanes of [`Coef`]; the acceleration uses the first [`N_LANES_ACC`].
+const N_LANES: usize = 12;
+const N_LANES_ACC: usize = 6;
 
 /// A spherical-harmonic gravity evaluator for a chosen degree and order.
+///
+/// Evaluation order: the scaled derived Legendre functions `ρⁿ Ā_nm` are built column by
+/// column (fixed `m`, recursion in `n`) into a column-major table; then, for each order `m`,
+/// the degree sums `Σ_n ρⁿ Ā_{n,m+k} × (weighted C̄_nm, S̄_nm)` are accumulated and combined
+/// once with `r_m + i·i_m = (s + i t)^m` (and `m − 1`, `m − 2` for the derivatives).
 #[derive(Debug, Clone)]
 pub struct SphericalHarmonicGravity {
     name: String,
@@ -97,26 +99,19 @@ pub struct SphericalHarmonicGravity {
     radius: f64,
     degree: usize,
     order: usize,
-    /// Highest order of `Ā` computed: `min(order + 2, degree)`.
-    mmax: usize,
-    /// Row stride of `terms`: `mmax + 1`.
-    stride: usize,
-    /// Terms for `n ≤ degree`, `m ≤ mmax` (entries with `m > n` unused).
-    terms: Vec<Term>,
+    /// Column length of the column-major tables: `degree + 1`.
+    nn: usize,
+    /// Column recursion `Ā_nm = a·u·Ā_{n−1,m} − b·Ā_{n−2,m}` (for m < n) as `[a, b]`, at
+    /// `m·nn + n` for `m ≤ mmax = min(order + 2, degree)`, the highest order of `Ā` needed
+    /// (entries with `n ≤ m` unused).
+    rec: Vec<[f64; 2]>,
+    /// Coefficient products at `m·nn + n` for `m ≤ order` (zero for `n < max(m, 2)`).
+    coef: Vec<Coef>,
     /// Sectoral factors `Ā_nn / Ā_{n−1,n−1}`.
     diag: Vec<f64>,
-    scratch: Scratch,
-}
-
-#[derive(Debug, Clone)]
-struct Scratch {
-    /// Rows n, n − 1, n − 2 of `Ā`, length `mmax + 3` (zero beyond `n`).
-    p0: Vec<f64>,
-    p1: Vec<f64>,
-    p2: Vec<f64>,
-    /// `r_m`, `i_m` for `m ≤ order`, shifted by 2 (two leading zeros for `m − 1`, `m − 2`).
-    re: Vec<f64>,
-    im: Vec<f64>,
+    /// Scratch: `ρⁿ Ā_nm` at `m·nn + n` for `m ≤ mmax + 2` (zero for `m > n` and for the two
+    /// columns beyond `mmax`, which are never written).
+    p: Vec<f64>,
 }
 
 impl SphericalHarmonicGravity {
@@ -133,9 +128,10 @@ impl SphericalHarmonicGravity {
             return Err(GravityError::OrderAboveDegree { degree, order });
         }
         let mmax = (order + 2).min(degree);
-        let stride = mmax + 1;
-        let mut terms = vec![Term::default(); (degree + 1) * stride];
-        let mut diag = vec![0.0; degree + 1];
+        let nn = degree + 1;
+        let mut rec = vec![[0.0; 2]; (mmax + 1) * nn];
+        let mut coef = vec![[0.0; N_LANES]; (order + 1) * nn];
+        let mut diag = vec![0.0; nn];
         for n in 0..=degree {
             let nf = n as f64;
             diag[n] = match n {
@@ -155,42 +151,43 @@ impl SphericalHarmonicGravity {
             };
             for m in 0..=mmax.min(n) {
                 let mf = m as f64;
-                let t = &mut terms[n * stride + m];
-                if m <= order && n >= 2 {
-                    t.c = field.c[n][m];
-                    t.s = field.s[n][m];
-                }
+                let ab = &mut rec[m * nn + n];
                 if m + 1 == n {
-                    t.a = (2.0 * nf + 1.0).sqrt();
+                    ab[0] = (2.0 * nf + 1.0).sqrt();
                 } else if m + 2 <= n {
                     let (nm, np) = (nf - mf, nf + mf);
-                    t.a = ((2.0 * nf + 1.0) * (2.0 * nf - 1.0) / (nm * np)).sqrt();
-                    t.b = ((2.0 * nf + 1.0) * (np - 1.0) * (nm - 1.0)
+                    ab[0] = ((2.0 * nf + 1.0) * (2.0 * nf - 1.0) / (nm * np)).sqrt();
+                    ab[1] = ((2.0 * nf + 1.0) * (np - 1.0) * (nm - 1.0)
                         / (nm * np * (2.0 * nf - 3.0)))
                         .sqrt();
                 }
-                t.alpha = alpha(m);
-                t.alpha2 = alpha(m) * alpha(m + 1);
+                if m <= order && n >= 2 {
+                    let cs = [field.c[n][m], field.s[n][m]];
+                    let scaled = |k: f64| [k * cs[0], k * cs[1]];
+                    let (a1, a2) = (alpha(m), alpha(m) * alpha(m + 1));
+                    let pairs = [
+                        cs,
+                        scaled(nf + 1.0),
+                        scaled(a1),
+                        scaled((nf + 1.0) * (nf + 2.0)),
+                        scaled((nf + 2.0) * a1),
+                        scaled(a2),
+                    ];
+                    coef[m * nn + n] = std::array::from_fn(|j| pairs[j / 2][j % 2]);
+                }
             }
         }
-        let buf = mmax + 3;
         Ok(Self {
             name: field.name.clone(),
             gm: field.gm_m3_s2,
             radius: field.radius_m,
             degree,
             order,
-            mmax,
-            stride,
-            terms,
+            nn,
+            rec,
+            coef,
             diag,
-            scratch: Scratch {
-                p0: vec![0.0; buf],
-                p1: vec![0.0; buf],
-                p2: vec![0.0; buf],
-                re: vec![0.0; order + 3],
-                im: vec![0.0; order + 3],
-            },
+            p: vec![0.0; (mmax + 3) * nn],
         })
     }
 
@@ -247,91 +244,78 @@ impl SphericalHarmonicGravity {
         let mut shh = [0.0f64; 5]; // ss, st, su, tu, uu (tt = −ss)
 
         if self.degree >= 2 {
-            let sc = &mut self.scratch;
-            // (s + i t)^m, stored from index 2.
-            sc.re[2] = 1.0;
-            sc.im[2] = 0.0;
-            for m in 1..=self.order {
-                let (pr, pi) = (sc.re[m + 1], sc.im[m + 1]);
-                sc.re[m + 2] = s * pr - t * pi;
-                sc.im[m + 2] = s * pi + t * pr;
+            let nn = self.nn;
+            let (urho, rho2) = (u * rho, rho * rho);
+            // Columns of ρⁿ Ā_nm: sectoral start, then the recursion in n.
+            let mut sect = 1.0;
+            let cols = self.p.chunks_exact_mut(nn).zip(self.rec.chunks_exact(nn));
+            for (m, (col, rec)) in cols.enumerate() {
+                if m > 0 {
+                    sect *= self.diag[m] * rho;
+                }
+                col[m] = sect;
+                let (mut p1, mut p2) = (sect, 0.0);
+                let (out, rec) = (&mut col[m + 1..], &rec[m + 1..]);
+                let rec = &rec[..out.len()];
+                for i in 0..out.len() {
+                    let v = rec[i][0] * urho * p1 - rec[i][1] * rho2 * p2;
+                    out[i] = v;
+                    p2 = p1;
+                    p1 = v;
+                }
             }
-            // Rows −1 and 0 of Ā.
-            sc.p2.fill(0.0);
-            sc.p1.fill(0.0);
-            sc.p1[0] = 1.0;
-            let mut rhon = 1.0;
-            for n in 1..=self.degree {
-                rhon *= rho;
-                let row = &self.terms[n * self.stride..(n + 1) * self.stride];
-                let top = n.min(self.mmax);
-                // Non-sectoral terms from the column recursion, then the sectoral one.
-                let ncol = (n - 1).min(self.mmax) + 1;
-                let rec = row[..ncol].iter().zip(sc.p1.iter().zip(sc.p2.iter()));
-                for (out, (tm, (a1, a2))) in sc.p0.iter_mut().zip(rec) {
-                    *out = tm.a * u * a1 - tm.b * a2;
-                }
-                if n <= self.mmax {
-                    sc.p0[n] = self.diag[n] * sc.p1[n - 1];
-                }
-                // Zero beyond the row so that Ā_{n,m+1}, Ā_{n,m+2} read as 0.
-                for v in sc.p0.iter_mut().skip(top + 1).take(2) {
-                    *v = 0.0;
-                }
 
-                if n >= 2 {
-                    let (mut f, mut gs, mut gt, mut gu) = (0.0, 0.0, 0.0, 0.0);
-                    let (mut hss, mut hst, mut hsu, mut htu, mut huu) = (0.0, 0.0, 0.0, 0.0, 0.0);
-                    let mtop = n.min(self.order);
-                    // Windows give (m − 2, m − 1, m) of r/i and (m, m + 1, m + 2) of Ā.
-                    let it = row[..=mtop]
-                        .iter()
-                        .zip(sc.p0.windows(3))
-                        .zip(sc.re.windows(3).zip(sc.im.windows(3)));
-                    let mut mf = 0.0f64;
-                    for ((tm, pa), (rw, iw)) in it {
-                        let (c, sn) = (tm.c, tm.s);
-                        let am = pa[0];
-                        let ap = tm.alpha * pa[1];
-                        let d = c * rw[2] + sn * iw[2];
-                        let e = c * rw[1] + sn * iw[1];
-                        let g = sn * rw[1] - c * iw[1];
-                        f += am * d;
-                        gs += mf * am * e;
-                        gt += mf * am * g;
-                        gu += ap * d;
-                        if GRAD {
-                            let app = tm.alpha2 * pa[2];
-                            let e2 = c * rw[0] + sn * iw[0];
-                            let g2 = sn * rw[0] - c * iw[0];
-                            let mm = mf * (mf - 1.0);
-                            hss += mm * am * e2;
-                            hst += mm * am * g2;
-                            hsu += mf * ap * e;
-                            htu += mf * ap * g;
-                            huu += app * d;
-                        }
-                        mf += 1.0;
-                    }
-                    let nf = n as f64;
-                    let w = rhon * f;
-                    s0 += w;
-                    s0p += (nf + 1.0) * w;
-                    s0pp += (nf + 1.0) * (nf + 2.0) * w;
-                    let gv = [gs, gt, gu];
-                    for k in 0..3 {
-                        sg[k] += rhon * gv[k];
-                        sg2[k] += (nf + 2.0) * rhon * gv[k];
-                    }
-                    if GRAD {
-                        let hv = [hss, hst, hsu, htu, huu];
-                        for k in 0..5 {
-                            shh[k] += rhon * hv[k];
-                        }
+            // Per order m: degree sums, then the combination with (s + i t)^m.
+            let (mut rm, mut im) = (1.0, 0.0); // m
+            let (mut rm1, mut im1) = (0.0, 0.0); // m − 1
+            let (mut rm2, mut im2) = (0.0, 0.0); // m − 2
+            let mut mf = 0.0f64;
+            for (m, kcol) in self.coef.chunks_exact(nn).enumerate() {
+                let lo = m.max(2);
+                let c0 = &self.p[m * nn + lo..(m + 1) * nn];
+                let c1 = &self.p[(m + 1) * nn + lo..(m + 2) * nn];
+                let c2 = &self.p[(m + 2) * nn + lo..(m + 3) * nn];
+                // Lane j accumulates Σ_n ρⁿ Ā_{n,m+k} · coef[j], k = 0, 1, 2 by lane group.
+                let mut acc = [0.0f64; N_LANES];
+                let lanes = if GRAD { N_LANES } else { N_LANES_ACC };
+                // Slices of one exact length: the indexing below needs no bounds checks.
+                let len = nn - lo;
+                let (kcol, c0, c1, c2) = (&kcol[lo..], &c0[..len], &c1[..len], &c2[..len]);
+                for i in 0..len {
+                    let (k, p0, p1, p2) = (&kcol[i], c0[i], c1[i], c2[i]);
+                    let w = [p0, p0, p0, p0, p1, p1, p0, p0, p1, p1, p2, p2];
+                    for j in 0..lanes {
+                        acc[j] += w[j] * k[j];
                     }
                 }
-                std::mem::swap(&mut sc.p2, &mut sc.p1);
-                std::mem::swap(&mut sc.p1, &mut sc.p0);
+                let pair = |j: usize| [acc[2 * j], acc[2 * j + 1]];
+                let (a0, a1, b0) = (pair(0), pair(1), pair(2));
+                let (a2, b1, d0) = (pair(3), pair(4), pair(5));
+                // C-type (C r + S i) and S-type (S r − C i) combinations.
+                let cr = |x: &[f64; 2], r: f64, i: f64| x[0] * r + x[1] * i;
+                let si = |x: &[f64; 2], r: f64, i: f64| x[1] * r - x[0] * i;
+                s0 += cr(&a0, rm, im);
+                s0p += cr(&a1, rm, im);
+                sg[0] += mf * cr(&a0, rm1, im1);
+                sg[1] += mf * si(&a0, rm1, im1);
+                sg[2] += cr(&b0, rm, im);
+                if GRAD {
+                    let a01 = [a0[0] + a1[0], a0[1] + a1[1]];
+                    let mm = mf * (mf - 1.0);
+                    s0pp += cr(&a2, rm, im);
+                    sg2[0] += mf * cr(&a01, rm1, im1);
+                    sg2[1] += mf * si(&a01, rm1, im1);
+                    sg2[2] += cr(&b1, rm, im);
+                    shh[0] += mm * cr(&a0, rm2, im2);
+                    shh[1] += mm * si(&a0, rm2, im2);
+                    shh[2] += mf * cr(&b0, rm1, im1);
+                    shh[3] += mf * si(&b0, rm1, im1);
+                    shh[4] += cr(&d0, rm, im);
+                }
+                (rm2, im2) = (rm1, im1);
+                (rm1, im1) = (rm, im);
+                (rm, im) = (s * rm1 - t * im1, s * im1 + t * rm1);
+                mf += 1.0;
             }
         }
 
