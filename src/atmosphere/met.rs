@@ -444,19 +444,28 @@ struct Profile {
     a: f64,
     /// Gradient at the inflection point, K/km.
     gx: f64,
+    /// gx / a, 1/km (eq. 18's arctangent scale).
+    q: f64,
 }
 
 impl Profile {
+    /// Cubic and quartic coefficients of eqs. 14–17 (below Z_X), per km³ and km⁴.
+    const K3: f64 = -1.7 / (35.0 * 35.0 * 35.0);
+    const K4: f64 = -0.8 / (35.0 * 35.0 * 35.0 * 35.0);
+
     fn new(t_inf: f64) -> Self {
         // Eq. 11 with Jacchia's signs (see the module documentation).
         let tx = 444.3807 + 0.02385 * t_inf - 392.8292 * (-0.002_135_7 * t_inf).exp();
         let dt = tx - T_90;
+        let a = 2.0 * (t_inf - tx) / PI;
+        let gx = 1.9 * dt / (Z_X - 90.0);
         Self {
             t_inf,
             tx,
             dt,
-            a: 2.0 * (t_inf - tx) / PI,
-            gx: 1.9 * dt / (Z_X - 90.0),
+            a,
+            gx,
+            q: gx / a,
         }
     }
 
@@ -464,16 +473,111 @@ impl Profile {
         let d = z - Z_X;
         if d <= 0.0 {
             // Eqs. 12, 14–17.
-            const K3: f64 = -1.7 / (35.0 * 35.0 * 35.0);
-            const K4: f64 = -0.8 / (35.0 * 35.0 * 35.0 * 35.0);
             let d2 = d * d;
-            self.tx + self.gx * d + self.dt * (K3 * d2 * d + K4 * d2 * d2)
+            self.tx + self.gx * d + self.dt * (Self::K3 * d2 * d + Self::K4 * d2 * d2)
         } else {
             // Eq. 18.
             let d25 = d * d * d.sqrt();
-            self.tx + self.a * (self.gx / self.a * d * (1.0 + 4.5e-6 * d25)).atan()
+            self.tx + self.a * (self.q * d * (1.0 + 4.5e-6 * d25)).atan()
         }
     }
+
+    /// [`Profile::temperature`] at a node whose altitude-only factors are precomputed (the
+    /// same operations in the same order, so the same value).
+    fn node_temperature(&self, node: &Node) -> f64 {
+        if node.d <= 0.0 {
+            self.tx + self.gx * node.d + self.dt * node.shape
+        } else {
+            self.tx + self.a * (self.q * node.d * node.shape).atan()
+        }
+    }
+}
+
+/// A quadrature node of a whole MET cell: `d = z − Z_X`, the altitude-only factor of the
+/// temperature profile (`K3 d³ + K4 d⁴` below Z_X, `1 + 4.5e-6 d^2.5` above) and the
+/// numerator of the integrand (gravity, or mean molecular mass × gravity in the barometric cell).
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    d: f64,
+    shape: f64,
+    numerator: f64,
+}
+
+/// The nodes of one whole cell in the order [`gauss`] sums them: per weight, one node (the
+/// centre) or two (`c − h x`, `c + h x`); and the half-width `h`.
+#[derive(Debug, Clone, Copy)]
+struct CellNodes {
+    terms: [(f64, Node, Option<Node>); 3],
+    len: usize,
+    h: f64,
+}
+
+impl CellNodes {
+    fn new(order: usize, lo: f64, hi: f64, numerator: impl Fn(f64) -> f64) -> Self {
+        let c = 0.5 * (lo + hi);
+        let h = 0.5 * (hi - lo);
+        let node = |z: f64| {
+            let d = z - Z_X;
+            let shape = if d <= 0.0 {
+                let d2 = d * d;
+                Profile::K3 * d2 * d + Profile::K4 * d2 * d2
+            } else {
+                1.0 + 4.5e-6 * (d * d * d.sqrt())
+            };
+            Node {
+                d,
+                shape,
+                numerator: numerator(z),
+            }
+        };
+        let (xs, ws): (&[f64], &[f64]) = match order {
+            4 => (&GL4.0, &GL4.1),
+            5 => (&GL5.0, &GL5.1),
+            _ => (&GL6.0, &GL6.1),
+        };
+        let mut terms = [(0.0, node(c), None); 3];
+        for (t, (&x, &w)) in terms.iter_mut().zip(xs.iter().zip(ws)) {
+            *t = if x == 0.0 {
+                (w, node(c), None)
+            } else {
+                (w, node(c - h * x), Some(node(c + h * x)))
+            };
+        }
+        Self {
+            terms,
+            len: xs.len(),
+            h,
+        }
+    }
+
+    /// ∫ numerator / T over the cell, as [`gauss`] computes it.
+    fn integrate(&self, profile: &Profile) -> f64 {
+        let f = |n: &Node| n.numerator / profile.node_temperature(n);
+        let s = self.terms[..self.len]
+            .iter()
+            .map(|(w, a, b)| match b {
+                None => w * f(a),
+                Some(b) => w * (f(a) + f(b)),
+            })
+            .sum::<f64>();
+        s * self.h
+    }
+}
+
+/// Whole-cell nodes: the barometric cell (90–105 km, numerator M·g) and the diffusion cells
+/// (numerator g), built once.
+fn cell_nodes() -> &'static [CellNodes; 8] {
+    static CELLS: std::sync::OnceLock<[CellNodes; 8]> = std::sync::OnceLock::new();
+    CELLS.get_or_init(|| {
+        std::array::from_fn(|i| {
+            let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
+            if i == 0 {
+                CellNodes::new(4, lo, hi, |x| mol_weight(x) * gravity(x))
+            } else {
+                CellNodes::new(CELL_ORDER[i], lo, hi, gravity)
+            }
+        })
+    })
 }
 
 /// Mean molecular mass, 90–105 km (eq. 7), g/mol.
@@ -547,13 +651,18 @@ const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
 /// ∫ g/T dz from `CELL_EDGES[first]` to `z` over the MET cells, (m/s²)·km/K.
 fn integrate_g_over_t(profile: &Profile, first: usize, z: f64) -> f64 {
     let f = |x: f64| gravity(x) / profile.temperature(x);
+    let cells = cell_nodes();
     let mut sum = 0.0;
     for i in first..8 {
-        let lo = CELL_EDGES[i];
+        let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
         if lo >= z {
             break;
         }
-        sum += gauss(CELL_ORDER[i], lo, z.min(CELL_EDGES[i + 1]), &f);
+        sum += if z >= hi {
+            cells[i].integrate(profile)
+        } else {
+            gauss(CELL_ORDER[i], lo, z, &f)
+        };
     }
     sum
 }
@@ -568,9 +677,13 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let z1 = z.min(Z_BARO);
     let m1 = mol_weight(z1);
     let t1 = profile.temperature(z1);
-    let baro = gauss(4, 90.0, z1, &|x: f64| {
-        mol_weight(x) * gravity(x) / profile.temperature(x)
-    });
+    let baro = if z1 == Z_BARO {
+        cell_nodes()[0].integrate(&profile)
+    } else {
+        gauss(4, 90.0, z1, &|x: f64| {
+            mol_weight(x) * gravity(x) / profile.temperature(x)
+        })
+    };
     let rho1 = RHO90_T90_OVER_M90 * (m1 / t1) * (-baro / R_GAS).exp();
 
     // Partition of the mixed atmosphere (eqs. 2–4); number densities in m⁻³.
