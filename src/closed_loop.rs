@@ -20,10 +20,11 @@
 //! [`ClosedLoopRow`] is one logged communication point; [`write_csv`]/[`read_csv`] use the
 //! column names of the FMUs; [`Summary`] has the settling time, steady error and torque peak.
 
-use crate::fmu_master::{check, take_messages, unique_instance_name, Fmu, ScenarioSource};
+use crate::fmu_master::{
+    check, initialize_dynamics, take_messages, unique_instance_name, Fmu, ScenarioSource,
+};
 use anyhow::{bail, Context, Result};
 use fmi::fmi2::instance::{CoSimulation, Common};
-use std::ffi::CString;
 use std::path::Path;
 
 /// The dynamics outputs the controller reads (controller input names, in order).
@@ -194,42 +195,14 @@ pub fn run_closed_loop(
         .iter()
         .map(|n| dynf.vr(n))
         .collect::<Result<_>>()?;
-    check(
-        Common::setup_experiment(&mut dynamics, None, 0.0, Some(duration)),
-        "dynamics fmi2SetupExperiment",
+    initialize_dynamics(
+        &dynf,
+        &mut dynamics,
         &dname,
-    )?;
-    check(
-        Common::enter_initialization_mode(&mut dynamics),
-        "dynamics fmi2EnterInitializationMode",
-        &dname,
-    )?;
-    match source {
-        ScenarioSource::Case(id) => check(
-            dynamics.set_string(&[dynf.vr("case")?], &[CString::new(id.as_str())?]),
-            "dynamics fmi2SetString(case)",
-            &dname,
-        )?,
-        ScenarioSource::File(p) => check(
-            dynamics.set_string(
-                &[dynf.vr("scenarioFile")?],
-                &[CString::new(p.display().to_string())?],
-            ),
-            "dynamics fmi2SetString(scenarioFile)",
-            &dname,
-        )?,
-    }
-    if let Some(step) = opts.integration_step {
-        check(
-            dynamics.set_real(&[dynf.vr("integrationStep_s")?], &[step]),
-            "dynamics fmi2SetReal(integrationStep_s)",
-            &dname,
-        )?;
-    }
-    check(
-        Common::exit_initialization_mode(&mut dynamics),
-        "dynamics fmi2ExitInitializationMode",
-        &dname,
+        source,
+        duration,
+        opts.integration_step,
+        false,
     )?;
 
     // The controller.

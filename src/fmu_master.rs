@@ -309,6 +309,64 @@ pub fn choose_comm_step(sc: &Scenario, loads_through_inputs: bool) -> Result<f64
     )
 }
 
+/// Takes an instantiated dynamics FMU through initialization: experiment 0…`stop`, the
+/// scenario (case or file), optionally the integration step and `internalLoads = false`.
+pub fn initialize_dynamics(
+    fmu: &Fmu,
+    inst: &mut InstanceCS,
+    name: &str,
+    source: &ScenarioSource,
+    stop: f64,
+    integration_step: Option<f64>,
+    loads_through_inputs: bool,
+) -> Result<()> {
+    check(
+        Common::setup_experiment(inst, None, 0.0, Some(stop)),
+        "fmi2SetupExperiment",
+        name,
+    )?;
+    check(
+        Common::enter_initialization_mode(inst),
+        "fmi2EnterInitializationMode",
+        name,
+    )?;
+    match source {
+        ScenarioSource::Case(id) => check(
+            inst.set_string(&[fmu.vr("case")?], &[CString::new(id.as_str())?]),
+            "fmi2SetString(case)",
+            name,
+        )?,
+        ScenarioSource::File(p) => check(
+            inst.set_string(
+                &[fmu.vr("scenarioFile")?],
+                &[CString::new(p.display().to_string())?],
+            ),
+            "fmi2SetString(scenarioFile)",
+            name,
+        )?,
+    }
+    if let Some(h) = integration_step {
+        check(
+            inst.set_real(&[fmu.vr("integrationStep_s")?], &[h]),
+            "fmi2SetReal(integrationStep_s)",
+            name,
+        )?;
+    }
+    if loads_through_inputs {
+        check(
+            inst.set_boolean(&[fmu.vr("internalLoads")?], &[0]),
+            "fmi2SetBoolean(internalLoads)",
+            name,
+        )?;
+    }
+    check(
+        Common::exit_initialization_mode(inst),
+        "fmi2ExitInitializationMode",
+        name,
+    )?;
+    Ok(())
+}
+
 /// Runs a scenario through the FMU at `fmu_path` and returns one row per output interval
 /// (t = 0 and the final time included), as [`crate::simulation::Simulation::run`] does.
 pub fn run_case_through_fmu(
@@ -342,49 +400,14 @@ pub fn run_case_through_fmu(
     let in_vrs = fmu.input_vrs()?;
 
     let dur = sc.run.duration_s;
-    check(
-        Common::setup_experiment(&mut inst, None, 0.0, Some(dur)),
-        "fmi2SetupExperiment",
+    initialize_dynamics(
+        &fmu,
+        &mut inst,
         &name,
-    )?;
-    check(
-        Common::enter_initialization_mode(&mut inst),
-        "fmi2EnterInitializationMode",
-        &name,
-    )?;
-    match source {
-        ScenarioSource::Case(id) => check(
-            inst.set_string(&[fmu.vr("case")?], &[CString::new(id.as_str())?]),
-            "fmi2SetString(case)",
-            &name,
-        )?,
-        ScenarioSource::File(p) => check(
-            inst.set_string(
-                &[fmu.vr("scenarioFile")?],
-                &[CString::new(p.display().to_string())?],
-            ),
-            "fmi2SetString(scenarioFile)",
-            &name,
-        )?,
-    }
-    if let Some(h) = opts.integration_step {
-        check(
-            inst.set_real(&[fmu.vr("integrationStep_s")?], &[h]),
-            "fmi2SetReal(integrationStep_s)",
-            &name,
-        )?;
-    }
-    if opts.loads_through_inputs {
-        check(
-            inst.set_boolean(&[fmu.vr("internalLoads")?], &[0]),
-            "fmi2SetBoolean(internalLoads)",
-            &name,
-        )?;
-    }
-    check(
-        Common::exit_initialization_mode(&mut inst),
-        "fmi2ExitInitializationMode",
-        &name,
+        source,
+        dur,
+        opts.integration_step,
+        opts.loads_through_inputs,
     )?;
 
     // Communication points: k·comm up to the duration, then the duration itself.

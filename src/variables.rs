@@ -58,22 +58,8 @@ impl VarType {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Causality {
-    Parameter,
-    Input,
-    Output,
-}
-
-impl Causality {
-    pub fn name(self) -> &'static str {
-        match self {
-            Causality::Parameter => "parameter",
-            Causality::Input => "input",
-            Causality::Output => "output",
-        }
-    }
-}
+/// Causality of a variable: the shared FMI layer's (one definition for both FMUs).
+pub use fmi2_export::component::Causality;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Variability {
