@@ -11,8 +11,9 @@
 
 use crate::math::Vec3;
 
-/// Earth rotation rate used for the co-rotating atmosphere, rad/s.
-pub const EARTH_ROTATION_RATE: f64 = 7.292115146706388e-5;
+/// Earth rotation rate used for the co-rotating atmosphere, rad/s (the Earth-orientation
+/// model's constant).
+pub use crate::rnp::EARTH_ROTATION_RATE_RAD_S as EARTH_ROTATION_RATE;
 
 /// Ballistic properties of a vehicle.
 #[derive(Debug, Clone, Copy, PartialEq)]

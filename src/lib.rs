@@ -14,7 +14,6 @@ pub mod ephemeris;
 pub mod fmi2;
 pub mod fmu_master;
 pub mod geodetic;
-pub mod geodetic_constants;
 pub mod gravity;
 pub mod gravity_torque;
 pub mod integrator;

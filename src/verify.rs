@@ -787,9 +787,9 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
 fn constants_checks(res: &mut CaseResult, sc: &Scenario) {
     let ours = [
         sc.earth.mu_m3_s2,
-        crate::geodetic_constants::WGS84_A_M,
-        crate::geodetic_constants::WGS84_F,
-        crate::geodetic_constants::EARTH_ROTATION_RAD_S,
+        crate::geodetic::WGS84.a_m,
+        crate::geodetic::WGS84.f,
+        crate::rnp::EARTH_ROTATION_RATE_RAD_S,
     ];
     for ((name, book, unit), v) in BOOK_CONSTANTS.iter().zip(ours) {
         res.constants.push((name.to_string(), v, unit));
@@ -1322,9 +1322,9 @@ pub fn write_constants_csv<W: Write>(mut w: W, sc: &Scenario) -> std::io::Result
             w,
             "{t:?},{:?},{:?},{:?},{:?}",
             sc.earth.mu_m3_s2,
-            crate::geodetic_constants::WGS84_A_M,
-            crate::geodetic_constants::WGS84_F,
-            crate::geodetic_constants::EARTH_ROTATION_RAD_S
+            crate::geodetic::WGS84.a_m,
+            crate::geodetic::WGS84.f,
+            crate::rnp::EARTH_ROTATION_RATE_RAD_S
         )?;
     }
     Ok(())
