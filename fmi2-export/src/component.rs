@@ -293,25 +293,7 @@ impl<M: Model> Fmi2Instance for Component<M> {
     ) -> CallResult<Status> {
         let f = "fmi2SetupExperiment";
         require_phase(f, self.phase, &[Phase::Instantiated])?;
-        if !start.is_finite() {
-            return Err(Failure::error(format!(
-                "{f}: startTime must be finite, got {start}"
-            )));
-        }
-        if let Some(t) = tolerance {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(Failure::error(format!(
-                    "{f}: tolerance must be finite and >= 0, got {t}"
-                )));
-            }
-        }
-        if let Some(s) = stop {
-            if !(s.is_finite() && s >= start) {
-                return Err(Failure::error(format!(
-                    "{f}: stopTime {s} must be finite and >= startTime {start}"
-                )));
-            }
-        }
+        crate::check_experiment(tolerance, start, stop)?;
         self.start_time = start;
         self.stop_time = stop;
         self.time = start;

@@ -135,6 +135,32 @@ pub fn check_log_categories(categories: &[String]) -> CallResult<()> {
     Ok(())
 }
 
+/// fmi2SetupExperiment's argument checks: a finite start, a finite non-negative tolerance and a
+/// finite stop time not before the start, when given.
+pub fn check_experiment(tolerance: Option<f64>, start: f64, stop: Option<f64>) -> CallResult<()> {
+    let f = "fmi2SetupExperiment";
+    if !start.is_finite() {
+        return Err(Failure::error(format!(
+            "{f}: startTime must be finite, got {start}"
+        )));
+    }
+    if let Some(t) = tolerance {
+        if !(t.is_finite() && t >= 0.0) {
+            return Err(Failure::error(format!(
+                "{f}: tolerance must be finite and >= 0, got {t}"
+            )));
+        }
+    }
+    if let Some(s) = stop {
+        if !(s.is_finite() && s >= start) {
+            return Err(Failure::error(format!(
+                "{f}: stopTime {s} must be finite and >= startTime {start}"
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// `Err` naming the function, the current phase and the allowed ones unless `phase` is one of
 /// `allowed`.
 pub fn require_phase(fname: &str, phase: Phase, allowed: &[Phase]) -> CallResult<()> {

@@ -225,25 +225,7 @@ impl Instance {
         stop: Option<f64>,
     ) -> CallResult<Status> {
         self.require("fmi2SetupExperiment", &[Phase::Instantiated])?;
-        if !start.is_finite() {
-            return Err(Failure::error(format!(
-                "fmi2SetupExperiment: startTime must be finite, got {start}"
-            )));
-        }
-        if let Some(t) = tolerance {
-            if !(t.is_finite() && t >= 0.0) {
-                return Err(Failure::error(format!(
-                    "fmi2SetupExperiment: tolerance must be finite and >= 0, got {t}"
-                )));
-            }
-        }
-        if let Some(s) = stop {
-            if !(s.is_finite() && s >= start) {
-                return Err(Failure::error(format!(
-                    "fmi2SetupExperiment: stopTime {s} must be finite and >= startTime {start}"
-                )));
-            }
-        }
+        fmi2_export::check_experiment(tolerance, start, stop)?;
         self.start_time = start;
         self.stop_time = stop;
         Ok(Status::Ok)
