@@ -618,7 +618,7 @@ mod tests {
             let sc = case(id).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(sc.name, *id);
         }
-        // 26 NESC cases + FULL is one of them; 8A/8B-station extra; closed-loop (issue 10)
+        // The book's 27 rows (1 … 10D and FULL), 8A/8B-station, closed-loop (issue 10).
         assert_eq!(CASES.len(), 30);
     }
 
