@@ -455,16 +455,17 @@ impl EarthOrientation {
     /// job at step starts, so its last RK stage of the step *ending* on a 60-s boundary still
     /// uses the previous state; passing the step start reproduces that exactly. (The difference
     /// is ≤ ~1e-10 rad for one stage.) In Continuous mode the step start is ignored.
-    pub fn evaluate_in_step(
-        &self,
-        t_sim: f64,
-        t_sim_step_start: f64,
-        cache: &mut PnCache,
-    ) -> EarthAttitude {
+    /// Brings `cache` to the precession–nutation of a step starting at `t_sim_step_start`
+    /// (the reference's scheduled refresh) without computing the sidereal rotation.
+    pub fn refresh_pn(&self, t_sim_step_start: f64, cache: &mut PnCache) {
         let pn_t_sim = match self.mode {
-            RnpMode::Continuous => t_sim,
+            RnpMode::Continuous => t_sim_step_start,
             RnpMode::ReferenceCompatible { .. } => self.pn_epoch_t_sim(t_sim_step_start),
         };
+        Self::refresh(self, pn_t_sim, cache);
+    }
+
+    fn refresh<'c>(&self, pn_t_sim: f64, cache: &'c mut PnCache) -> &'c PnEntry {
         let valid = matches!(cache.entry, Some(e) if e.pn_t_sim == pn_t_sim);
         if !valid {
             let pn = precession_nutation(self.time.tt_j2000_s(pn_t_sim));
@@ -475,7 +476,20 @@ impl EarthOrientation {
             });
             cache.refreshes += 1;
         }
-        let entry = cache.entry.as_ref().expect("cache filled above");
+        cache.entry.as_ref().expect("cache filled above")
+    }
+
+    pub fn evaluate_in_step(
+        &self,
+        t_sim: f64,
+        t_sim_step_start: f64,
+        cache: &mut PnCache,
+    ) -> EarthAttitude {
+        let pn_t_sim = match self.mode {
+            RnpMode::Continuous => t_sim,
+            RnpMode::ReferenceCompatible { .. } => self.pn_epoch_t_sim(t_sim_step_start),
+        };
+        let entry = Self::refresh(self, pn_t_sim, cache);
         let (gast_rad, t_tod_to_pef) = earth_rotation(
             &entry.pn,
             self.time.ut1_j2000_s(t_sim),

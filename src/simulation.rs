@@ -387,11 +387,14 @@ impl Simulation {
         pn_memo: &mut PnCache,
     ) -> Result<(StepContext, Option<String>), SimError> {
         let mut ctx = self.loads_context(t);
-        // The memo survives across steps, so the nutation series runs once per 60 s.
-        let earth = self.models.earth.evaluate_in_step(t, t, pn_memo);
+        // The memo survives across steps, so the nutation series runs once per 60 s; the
+        // sidereal rotation is left to the derivative calls unless the step-start atmosphere
+        // needs it.
+        self.models.earth.refresh_pn(t, pn_memo);
         ctx.pn = pn_memo.clone();
         let mut warning = None;
         if let (Some(atm), false) = (&self.models.atmosphere, self.models.continuous) {
+            let earth = self.models.earth.evaluate_in_step(t, t, pn_memo);
             match air_state(
                 atm,
                 &self.models.time,
