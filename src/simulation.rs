@@ -373,8 +373,21 @@ impl Simulation {
         let res = self.context_with(t, &mut memo);
         self.pn_memo = memo;
         let (ctx, warning) = res?;
-        if let Some(w) = warning {
-            self.warn_once(WarningKind::AboveAtmosphere, w);
+        if let Some(AirError::AboveModel {
+            t,
+            altitude_m,
+            min_m,
+            max_m,
+        }) = warning
+        {
+            if !self.warned.contains(&WarningKind::AboveAtmosphere) {
+                self.warn_once(
+                    WarningKind::AboveAtmosphere,
+                    format!(
+                        "t = {t} s: altitude {altitude_m:.0} m above the atmosphere model's range ({min_m:.0}–{max_m:.0} m): density 0 used above it (reported once)"
+                    ),
+                );
+            }
         }
         Ok(ctx)
     }
@@ -385,7 +398,7 @@ impl Simulation {
         &self,
         t: f64,
         pn_memo: &mut PnCache,
-    ) -> Result<(StepContext, Option<String>), SimError> {
+    ) -> Result<(StepContext, Option<AirError>), SimError> {
         let mut ctx = self.loads_context(t);
         // The memo survives across steps, so the nutation series runs once per 60 s; the
         // sidereal rotation is left to the derivative calls unless the step-start atmosphere
@@ -393,19 +406,22 @@ impl Simulation {
         self.models.earth.refresh_pn(t, pn_memo);
         ctx.pn = pn_memo.clone();
         let mut warning = None;
-        if let (Some(atm), false) = (&self.models.atmosphere, self.models.continuous) {
+        // Continuous scheduling re-evaluates the atmosphere at every derivative call; the
+        // step-start evaluation still checks its range, so a violation is reported or fails here.
+        if let Some(atm) = &self.models.atmosphere {
             let earth = self.models.earth.evaluate_in_step(t, t, pn_memo);
-            match air_state(
+            let air = match air_state(
                 atm,
                 &self.models.time,
                 t,
                 &self.state.r_j2000_m,
                 &earth.t_j2000_to_fixed,
             ) {
-                Ok(a) => ctx.air = Some(a),
-                Err(AirError::AboveModel(w)) => {
-                    warning = Some(w);
-                    ctx.air = Some(AirState::default());
+                Ok(a) => a,
+                Err(e @ AirError::AboveModel { .. }) => {
+                    let a = e.fallback();
+                    warning = Some(e);
+                    a
                 }
                 Err(AirError::Fatal(m)) => {
                     return Err(SimError::Data {
@@ -413,6 +429,9 @@ impl Simulation {
                         message: m,
                     })
                 }
+            };
+            if !self.models.continuous {
+                ctx.air = Some(air);
             }
         }
         Ok((ctx, warning))
@@ -706,9 +725,29 @@ impl Simulation {
 }
 
 enum AirError {
-    /// Above the model's range: no air (reported once).
-    AboveModel(String),
+    /// Above the model's range: no air there (reported once per run).
+    AboveModel {
+        t: f64,
+        altitude_m: f64,
+        min_m: f64,
+        max_m: f64,
+    },
     Fatal(String),
+}
+
+impl AirError {
+    /// The air used where the model cannot be evaluated: none above its range; NaN below it
+    /// (only reached inside a continuous-scheduling step, whose start was checked: the state
+    /// turns non-finite and the step fails rather than fly on without drag).
+    fn fallback(&self) -> AirState {
+        match self {
+            AirError::AboveModel { .. } => AirState::default(),
+            AirError::Fatal(_) => AirState {
+                density_kg_m3: f64::NAN,
+                ..AirState::default()
+            },
+        }
+    }
 }
 
 /// Atmosphere at a J2000 position: density and temperature from the model at the geodetic
@@ -728,11 +767,16 @@ fn air_state(
             temperature_k: a.temperature.unwrap_or(0.0),
             wind_j2000_m_s: wind,
         }),
-        Err(AtmosphereError::AltitudeOutOfRange { altitude_m, min_m, max_m }) if altitude_m > max_m => {
-            Err(AirError::AboveModel(format!(
-                "t = {t} s: altitude {altitude_m:.0} m above the atmosphere model's range ({min_m:.0}–{max_m:.0} m): density 0 used above it (reported once)"
-            )))
-        }
+        Err(AtmosphereError::AltitudeOutOfRange {
+            altitude_m,
+            min_m,
+            max_m,
+        }) if altitude_m > max_m => Err(AirError::AboveModel {
+            t,
+            altitude_m,
+            min_m,
+            max_m,
+        }),
         Err(e) => Err(AirError::Fatal(format!("atmosphere at t = {t} s: {e}"))),
     }
 }
@@ -816,19 +860,21 @@ impl Models {
             }
         }
         let t_body = state.t_j2000_to_body();
-        let mut force_j2000 = t_body.transpose() * ctx.force_body_n + ctx.force_j2000_n;
+        let force_j2000 = t_body.transpose() * ctx.force_body_n + ctx.force_j2000_n;
+        let mut nongrav = force_j2000 / self.mp.mass_kg;
         let air = match (&self.atmosphere, self.continuous, &earth) {
-            (Some(atm), true, Some(e)) => {
-                air_state(atm, &self.time, t, r, &e.t_j2000_to_fixed).ok()
-            }
+            (Some(atm), true, Some(e)) => Some(
+                air_state(atm, &self.time, t, r, &e.t_j2000_to_fixed)
+                    .unwrap_or_else(|err| err.fallback()),
+            ),
             (Some(_), false, _) => ctx.air,
             _ => None,
         };
         if let (Some(a), Some(k)) = (&air, self.drag_cda_over_m) {
             // Held density and wind of the step, current velocity (reference scheduling).
             let v_rel = state.v_j2000_m_s - a.wind_j2000_m_s;
-            force_j2000 +=
-                drag_acceleration(a.density_kg_m3, &v_rel, k, 1.0, 1.0) * self.mp.mass_kg;
+            // Cd·A/m is folded into `k`, so area and mass enter as 1.
+            nongrav += drag_acceleration(a.density_kg_m3, &v_rel, k, 1.0, 1.0);
         }
         ev.air = air;
         let mut torque = ctx.torque_body_nm;
@@ -850,7 +896,7 @@ impl Models {
         }
         ev.loads = Loads {
             grav_accel_j2000: grav,
-            nongrav_accel_j2000: force_j2000 / self.mp.mass_kg,
+            nongrav_accel_j2000: nongrav,
             torque_body: torque,
         };
         ev
@@ -877,6 +923,22 @@ mod tests {
             .iter()
             .filter(|o| o.altitude_m > 2.5e6)
             .all(|o| o.density_kg_m3 == 0.0));
+    }
+
+    #[test]
+    fn below_the_atmosphere_model_is_an_error_in_both_schedulings() {
+        // 80 km altitude, under MET's 90 km floor: never flown without drag.
+        for scheduling in [Scheduling::Reference, Scheduling::Continuous] {
+            let mut sc = crate::scenario::case("6B").unwrap();
+            sc.earth.scheduling = scheduling;
+            sc.orbit.position_j2000_m = [6_458_137.0, 0.0, 0.0];
+            sc.orbit.velocity_j2000_m_s = [0.0, 7_850.0, 0.0];
+            let err = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap_err();
+            assert!(
+                err.to_string().contains("atmosphere at t = 0 s"),
+                "{scheduling:?}: {err}"
+            );
+        }
     }
 
     #[test]
