@@ -255,16 +255,15 @@ fn set_column(o: &mut Outputs, name: &str, v: f64) {
 /// The 9 input values (body force, body torque, J2000 force) of the scenario's scheduled loads
 /// at a communication point `t`, with the library's switching rule.
 pub fn scheduled_inputs(sc: &Scenario, t: f64) -> Result<[f64; 9]> {
-    let eps = 1e-9;
     let mut u = [0.0; 9];
     for l in &sc.loads {
-        if t + eps >= l.start_s && t + eps < l.end_s {
+        if l.active_at(t) {
             let base = match (l.kind, l.frame) {
                 (LoadKind::Force, LoadFrame::Body | LoadFrame::Structural) => 0,
                 (LoadKind::Torque, LoadFrame::Body | LoadFrame::Structural) => 3,
                 (LoadKind::Force, LoadFrame::J2000) => 6,
                 (LoadKind::Torque, LoadFrame::J2000) => bail!(
-                    "scenario '{}': a J2000-frame torque cannot be applied through the body-torque inputs exactly (it rotates with the attitude within a step); use the internal schedule",
+                    "scenario '{}': a J2000-frame torque cannot be applied through the body-torque inputs exactly (the simulation converts it to body axes at every integration step; an input is held over a whole communication step); use the internal schedule",
                     sc.name
                 ),
             };

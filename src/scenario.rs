@@ -389,6 +389,17 @@ pub struct LoadSpec {
     pub end_s: f64,
 }
 
+impl LoadSpec {
+    /// Whether the load acts over an integration step starting at `t`: on from the first step
+    /// at or after `start_s`, off from the first step at or after `end_s`. A step starting
+    /// within a nanosecond of a switch time counts as at it: step times are exact multiples of
+    /// the step, but schedules may be written in decimal.
+    pub fn active_at(&self, t: f64) -> bool {
+        let eps = 1e-9;
+        t + eps >= self.start_s && t + eps < self.end_s
+    }
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSpec {

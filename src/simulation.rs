@@ -445,11 +445,8 @@ impl Simulation {
             force_j2000_n: self.inputs.force_j2000_n,
             ..Default::default()
         };
-        // A step starting within a nanosecond of a switch time counts as at it: step times
-        // are exact multiples of h, but schedules may be written in decimal.
-        let eps = 1e-9;
         for l in &self.scenario.loads {
-            if t + eps >= l.start_s && t + eps < l.end_s {
+            if l.active_at(t) {
                 let v = Vec3::from(l.value);
                 match (l.kind, l.frame) {
                     (LoadKind::Force, LoadFrame::Body | LoadFrame::Structural) => {
