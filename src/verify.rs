@@ -87,6 +87,9 @@ impl Check {
     }
 }
 
+/// Times and per-row 3-vector differences of one quantity (from `vector_differences`).
+type TimedDiffs = (Vec<f64>, Vec<[f64; 3]>);
+
 /// The plotted quantities (NESC report style), each a 3-vector per row.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Quantity {
@@ -694,11 +697,18 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
             } else {
                 None
             };
-            let (t, dr) = vector_differences(
-                &series(ours, Quantity::Position),
-                &series(&bs_rows, Quantity::Position),
-                false,
-            );
+            // Every quantity's differences once: the checks take their maxima, the report
+            // plots them.
+            let all: Vec<(Quantity, TimedDiffs)> = Quantity::ALL
+                .iter()
+                .map(|&q| {
+                    let d =
+                        vector_differences(&series(ours, q), &series(&bs_rows, q), q.is_angle());
+                    (q, d)
+                })
+                .collect();
+            let diff = |q: Quantity| &all.iter().find(|(k, _)| *k == q).expect("every quantity").1;
+            let (t, dr) = diff(Quantity::Position);
             let note = Some(format!(
                 "RK4 32 Hz vs {against}: integration-error estimate"
             ));
@@ -711,21 +721,17 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
             }
             p.push(
                 "J2000 position vs adaptive run",
-                max_norm(&dr),
+                max_norm(dr),
                 "m",
                 pos_c,
                 pos_goal,
                 None,
                 note.clone(),
             );
-            let (_, dv) = vector_differences(
-                &series(ours, Quantity::Velocity),
-                &series(&bs_rows, Quantity::Velocity),
-                false,
-            );
+            let (_, dv) = diff(Quantity::Velocity);
             p.push(
                 "J2000 velocity vs adaptive run",
-                max_norm(&dv),
+                max_norm(dv),
                 "m/s",
                 None,
                 None,
@@ -748,23 +754,17 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
                 None,
                 note.clone(),
             );
-            let (_, dw) = vector_differences(
-                &series(ours, Quantity::BodyRate),
-                &series(&bs_rows, Quantity::BodyRate),
-                false,
-            );
+            let (_, dw) = diff(Quantity::BodyRate);
             p.push(
                 "body rate vs adaptive run",
-                max_norm(&dw),
+                max_norm(dw),
                 "rad/s",
                 None,
                 None,
                 None,
                 note,
             );
-            for q in Quantity::ALL {
-                let (t, d) =
-                    vector_differences(&series(ours, q), &series(&bs_rows, q), q.is_angle());
+            for (q, (t, d)) in all.iter().cloned() {
                 add_diff(q, against, t, d);
             }
         }
