@@ -157,6 +157,9 @@ fn third_body(c: &mut Criterion, f: &Fixture) {
     g.bench_function("ephemeris lookup (Sun + EMB + Moon Chebyshev)", |b| {
         b.iter(|| eph.geocentric_sun_moon_j2000(black_box(tdb)))
     });
+    g.bench_function("ephemeris positions only (the simulation's lookup)", |b| {
+        b.iter(|| eph.geocentric_sun_moon_positions_j2000(black_box(tdb)))
+    });
     g.bench_function("Battin accelerations (Sun + Moon)", |b| {
         b.iter(|| {
             third_body_accel(black_box(&r), &sm.sun_pos_m, JEOD_GM_SUN_M3_S2)

@@ -494,25 +494,54 @@ impl Ephemeris {
 
     #[inline]
     fn eval_in_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
-        self.eval_record::<true>(i, body, t)
+        self.eval_record(i, body, t)
     }
 
+    /// Positions (km) of the Sun, the EMB and the Moon at `t` from record `i`: the position
+    /// recurrence of [`Self::eval_record`] alone, in the same order (so the same values).
     #[inline]
-    fn eval_pos_in_record(&self, i: usize, body: Body, t: f64) -> Vec3 {
-        self.eval_record::<false>(i, body, t).0
+    fn positions_in_record(&self, i: usize, t: f64) -> [Vec3; 3] {
+        let rec_start = self.start_s + i as f64 * self.record_s;
+        std::array::from_fn(|b| {
+            let lay = &self.bodies[b];
+            let (k, x) = self.subinterval(lay, t - rec_start);
+            let n = lay.n_coef;
+            let base = i * self.record_len + lay.offset + k * 3 * n;
+            let c = &self.coeffs[base..base + 3 * n];
+            let (cx, rest) = c.split_at(n);
+            let (cy, cz) = rest.split_at(n);
+            let mut pos = [cx[0] + cx[1] * x, cy[0] + cy[1] * x, cz[0] + cz[1] * x];
+            let (mut t_prev, mut t_cur) = (1.0, x);
+            let two_x = 2.0 * x;
+            for j in 2..n {
+                let t_next = two_x * t_cur - t_prev;
+                pos[0] += cx[j] * t_next;
+                pos[1] += cy[j] * t_next;
+                pos[2] += cz[j] * t_next;
+                (t_prev, t_cur) = (t_cur, t_next);
+            }
+            Vec3::from(pos)
+        })
     }
 
-    /// Position (km) and, when `VEL`, velocity (km/day; zero otherwise) of `body` at `t` from
-    /// record `i`. The derivative recurrences cost as much as the position's, so callers that
-    /// need positions only skip them.
+    /// Subinterval index of a record offset `tau` (s, ≥ 0) and the Chebyshev argument in it.
     #[inline]
-    fn eval_record<const VEL: bool>(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
+    fn subinterval(&self, lay: &BodyLayout, tau: f64) -> (usize, f64) {
+        let sub_s = self.record_s / lay.n_sub as f64; // exact (a multiple of 43 200 s)
+        // Truncation is the floor here (tau ≥ 0; a negative rounding residue saturates to 0).
+        let k = ((tau / sub_s) as usize).min(lay.n_sub - 1);
+        (k, 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0)
+    }
+
+    /// Position (km) and velocity (km/day) of `body` at `t` from record `i` (callers that need
+    /// positions only use [`Self::positions_in_record`]).
+    #[inline]
+    fn eval_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
         let lay = self.bodies[body as usize];
         let rec_start = self.start_s + i as f64 * self.record_s; // exact
-        let sub_s = self.record_s / lay.n_sub as f64; // exact (a multiple of 43 200 s)
+        let sub_s = self.record_s / lay.n_sub as f64;
         let tau = t - rec_start; // exact: both on the same binade grid, |tau| < 2^22 s
-        let k = ((tau / sub_s).floor() as usize).min(lay.n_sub - 1);
-        let x = 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0;
+        let (k, x) = self.subinterval(&lay, tau);
         let n = lay.n_coef;
         let base = i * self.record_len + lay.offset + k * 3 * n;
         let c = &self.coeffs[base..base + 3 * n];
@@ -531,17 +560,12 @@ impl Ephemeris {
             pos[0] += cx[j] * t_next;
             pos[1] += cy[j] * t_next;
             pos[2] += cz[j] * t_next;
-            if VEL {
-                let d_next = two_x * d_cur + 2.0 * t_cur - d_prev;
-                vel[0] += cx[j] * d_next;
-                vel[1] += cy[j] * d_next;
-                vel[2] += cz[j] * d_next;
-                (d_prev, d_cur) = (d_cur, d_next);
-            }
+            let d_next = two_x * d_cur + 2.0 * t_cur - d_prev;
+            vel[0] += cx[j] * d_next;
+            vel[1] += cy[j] * d_next;
+            vel[2] += cz[j] * d_next;
+            (d_prev, d_cur) = (d_cur, d_next);
             (t_prev, t_cur) = (t_cur, t_next);
-        }
-        if !VEL {
-            return (Vec3::from(pos), Vec3::zeros());
         }
         let dxdt_per_day = 2.0 * SECONDS_PER_DAY / sub_s;
         (Vec3::from(pos), Vec3::from(vel) * dxdt_per_day)
@@ -554,9 +578,7 @@ impl Ephemeris {
         tdb_j2000_s: f64,
     ) -> Result<(Vec3, Vec3), EphemerisError> {
         let i = self.record_index(tdb_j2000_s)?;
-        let sun_p = self.eval_pos_in_record(i, Body::Sun, tdb_j2000_s);
-        let emb_p = self.eval_pos_in_record(i, Body::EarthMoonBarycenter, tdb_j2000_s);
-        let moon_p = self.eval_pos_in_record(i, Body::Moon, tdb_j2000_s);
+        let [sun_p, emb_p, moon_p] = self.positions_in_record(i, tdb_j2000_s);
         let earth_share = 1.0 / (1.0 + self.emrat);
         let earth_p = emb_p - moon_p * earth_share;
         Ok(((sun_p - earth_p) * KM_TO_M, moon_p * KM_TO_M))
@@ -860,21 +882,23 @@ mod tests {
     }
 
     #[test]
-    fn evaluation_is_fast() {
+    fn positions_only_path_equals_the_full_evaluation() {
+        // The interleaved positions-only evaluation must give the per-body evaluation's values
+        // exactly, in every subinterval (Moon: 8 per record) and at their edges.
         let e = de405();
-        let t0 = nesc_epoch_tt();
-        let n = 200_000;
-        let start = std::time::Instant::now();
-        let mut acc = 0.0;
-        for i in 0..n {
-            let sm = e.geocentric_sun_moon_j2000(t0 + i as f64 * 0.125).unwrap();
-            acc += sm.moon_pos_m.x + sm.sun_pos_m.y;
+        let (s, _) = e.window_tdb_j2000_s();
+        let mut n = 0;
+        for i in (0..e.n_records).step_by(7) {
+            for f in 0..=64 {
+                let t = s + i as f64 * e.record_s + f as f64 * e.record_s / 64.0;
+                let Ok(sm) = e.geocentric_sun_moon_j2000(t) else {
+                    continue; // past the window's end
+                };
+                let (sun, moon) = e.geocentric_sun_moon_positions_j2000(t).unwrap();
+                assert_eq!((sun, moon), (sm.sun_pos_m, sm.moon_pos_m), "t = {t}");
+                n += 1;
+            }
         }
-        let per_call = start.elapsed().as_secs_f64() / n as f64;
-        println!(
-            "geocentric_sun_moon_j2000: {:.0} ns per call ({acc:.3e})",
-            per_call * 1e9
-        );
-        assert!(per_call < 5e-6, "{per_call} s per call");
+        assert!(n > 5_000, "{n} epochs");
     }
 }

@@ -61,22 +61,27 @@ impl Ellipsoid {
     }
 
     /// Geodetic coordinates of an Earth-fixed position (m).
+    ///
+    /// Norms are plain `sqrt(x² + y²)`, not `hypot`: the squares of any position this is used
+    /// for (|r| < 1e150 m) cannot overflow, and `hypot`'s overflow guard costs more than the
+    /// rest of an iteration.
     pub fn from_fixed(&self, r: &Vec3) -> Geodetic {
         let (a, b, e2) = (self.a_m, self.b_m(), self.e2());
         let ep2 = e2 / (1.0 - e2); // second eccentricity squared
-        let p = r.x.hypot(r.y);
+        let norm = |u: f64, v: f64| (u * u + v * v).sqrt();
+        let p = norm(r.x, r.y);
         let z = r.z;
         // Bowring's iteration on the direction (cos β, sin β) of the parametric latitude of the
         // foot point, kept as a unit vector: no trigonometry in the loop, and no tan β to blow
         // up at the poles (p = 0 gives cos β = 0 exactly).
-        let h0 = (a * z).hypot(b * p);
+        let h0 = norm(a * z, b * p);
         let (mut sb, mut cb) = ((a * z) / h0, (b * p) / h0);
         let (mut num, mut den) = (z, p);
         for _ in 0..16 {
             num = z + ep2 * b * sb * sb * sb;
             den = p - e2 * a * cb * cb * cb;
             let (sn, cn) = ((1.0 - self.f) * num, den);
-            let h = sn.hypot(cn);
+            let h = norm(sn, cn);
             let (sb_next, cb_next) = (sn / h, cn / h);
             let done = (sb_next - sb).abs() <= 1e-16 && (cb_next - cb).abs() <= 1e-16;
             sb = sb_next;
@@ -85,11 +90,13 @@ impl Ellipsoid {
                 break;
             }
         }
-        let lat = num.atan2(den);
-        let (sl, cl) = lat.sin_cos();
+        // (num, den) points along the normal: its direction gives sin and cos of the latitude
+        // without evaluating them from the angle.
+        let hl = norm(num, den);
+        let (sl, cl) = (num / hl, den / hl);
         let alt = p * cl + z * sl - a * (1.0 - e2 * sl * sl).sqrt();
         Geodetic {
-            lat_rad: lat,
+            lat_rad: num.atan2(den),
             lon_rad: r.y.atan2(r.x),
             alt_m: alt,
         }

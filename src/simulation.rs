@@ -13,7 +13,7 @@ use crate::dynamics::{
     inertia_matrix, point_mass_gravity, semi_major_axis, state_derivative, BodyState, Loads,
     MassProperties, StateVec, STATE_LEN,
 };
-use crate::ephemeris::{Ephemeris, SunMoon};
+use crate::ephemeris::Ephemeris;
 use crate::geodetic::fixed_to_geodetic;
 use crate::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::integrator::{rk4_step, BulirschStoer};
@@ -152,7 +152,8 @@ struct TimeMemo {
     t: f64,
     pn_epoch: f64,
     earth: Option<EarthAttitude>,
-    sun_moon: Option<SunMoon>,
+    /// Geocentric Sun and Moon positions, J2000, m.
+    sun_moon: Option<(Vec3, Vec3)>,
 }
 
 #[derive(Debug, Clone)]
@@ -813,13 +814,8 @@ impl Models {
                         .then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut ctx.pn)),
                     // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
                     sun_moon: self.ephemeris.as_ref().map(|eph| {
-                        eph.geocentric_sun_moon_j2000(self.time.tdb_j2000_s(t))
-                            .unwrap_or(SunMoon {
-                                sun_pos_m: Vec3::repeat(f64::NAN),
-                                sun_vel_m_s: Vec3::repeat(f64::NAN),
-                                moon_pos_m: Vec3::repeat(f64::NAN),
-                                moon_vel_m_s: Vec3::repeat(f64::NAN),
-                            })
+                        eph.geocentric_sun_moon_positions_j2000(self.time.tdb_j2000_s(t))
+                            .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)))
                     }),
                 };
                 scratch.time_memo[scratch.memo_next] = Some(m);
@@ -848,12 +844,12 @@ impl Models {
             _ => point_mass_gravity(r, self.mu),
         };
         // TT stands in for TDB (see the ephemeris module for the size of that approximation).
-        if let Some(sm) = &memo.sun_moon {
+        if let Some((sun_m, moon_m)) = &memo.sun_moon {
             if self.sun {
-                grav += third_body_accel(r, &sm.sun_pos_m, self.gm_sun);
+                grav += third_body_accel(r, sun_m, self.gm_sun);
             }
             if self.moon {
-                grav += third_body_accel(r, &sm.moon_pos_m, self.gm_moon);
+                grav += third_body_accel(r, moon_m, self.gm_moon);
             }
         }
         let t_body = state.t_j2000_to_body();
