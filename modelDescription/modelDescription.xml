@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{b321b0c5-5a5f-eaee-b3c6-30fddc89002b}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{7c667f3e-8172-53c3-2f85-5bd92bfd1020}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -123,6 +123,12 @@
       <Integer start="0"/>
     </ScalarVariable>
     <ScalarVariable name="gravityOrder" valueReference="41" description="Spherical-harmonic order of the Earth's gravity field (&lt;= degree) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravityGradientDegree" valueReference="42" description="Degree of the non-spherical terms in the gravity-gradient torque's tensor (&lt;= gravityDegree; 0 = central field only, the reference's default) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="gravityGradientOrder" valueReference="43" description="Order of the non-spherical terms in the gravity-gradient torque's tensor (&lt;= gravityGradientDegree, &lt;= gravityOrder) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="0"/>
     </ScalarVariable>
     <ScalarVariable name="gravityGradientTorque" valueReference="50" description="Gravity-gradient torque on the vehicle (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
@@ -275,8 +281,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
       <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
@@ -310,10 +314,10 @@
       <Unknown index="71"/>
       <Unknown index="72"/>
       <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="39"/>
-      <Unknown index="40"/>
       <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
@@ -347,6 +351,8 @@
       <Unknown index="71"/>
       <Unknown index="72"/>
       <Unknown index="73"/>
+      <Unknown index="74"/>
+      <Unknown index="75"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

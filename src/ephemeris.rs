@@ -53,7 +53,7 @@
 //! `tests/data/ephemeris_jplephem_de405.csv`, `scripts/check_ephemeris_jplephem.py`).
 //! [`Ephemeris::geocentric_sun_moon_j2000`] takes ≈ 0.3 µs and does not allocate.
 
-use crate::math::Vec3;
+use crate::math::{floor_f64, Vec3};
 use crate::time::{JD_J2000, SECONDS_PER_DAY};
 use std::path::Path;
 
@@ -480,7 +480,7 @@ impl Ephemeris {
         if !(t >= self.start_s && t <= self.end_s) {
             return Err(self.outside(t));
         }
-        let i = ((t - self.start_s) / self.record_s).floor() as usize;
+        let i = floor_f64((t - self.start_s) / self.record_s) as usize;
         Ok(i.min(self.n_records - 1))
     }
 
@@ -527,8 +527,9 @@ impl Ephemeris {
     /// Subinterval index of a record offset `tau` (s, ≥ 0) and the Chebyshev argument in it.
     #[inline]
     fn subinterval(&self, lay: &BodyLayout, tau: f64) -> (usize, f64) {
-        let sub_s = self.record_s / lay.n_sub as f64; // exact (a multiple of 43 200 s)
-        // Truncation is the floor here (tau ≥ 0; a negative rounding residue saturates to 0).
+        // Exact (a multiple of 43 200 s). Truncation is the floor below: tau ≥ 0, and a
+        // negative rounding residue saturates to 0.
+        let sub_s = self.record_s / lay.n_sub as f64;
         let k = ((tau / sub_s) as usize).min(lay.n_sub - 1);
         (k, 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0)
     }

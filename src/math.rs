@@ -13,6 +13,42 @@ use nalgebra::{Matrix3, Vector3};
 pub type Vec3 = Vector3<f64>;
 pub type Mat3 = Matrix3<f64>;
 
+/// `x.floor()`, bit for bit, without the library call the x86-64 base instruction set needs
+/// for it (no rounding instruction before SSE4.1): integer truncation, corrected below zero.
+/// Values beyond 2^52 in magnitude (already integers), infinities and NaN take `floor`.
+#[inline]
+pub fn floor_f64(x: f64) -> f64 {
+    if x.abs() < 4_503_599_627_370_496.0 {
+        let t = x as i64 as f64;
+        if t > x {
+            t - 1.0
+        } else if t == 0.0 {
+            // ±0 and (−1, 0) handled above; keep the sign of a zero input as floor does.
+            t.copysign(x)
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
+/// `x.rem_euclid(m)` for `m > 0`, bit for bit, without the `fmod` call when `x` lies in
+/// `(−m, 2m)`: there the remainder is `x + m`, `x` or `x − m`, the last one exact (Sterbenz),
+/// the first rounded exactly as `rem_euclid` rounds it.
+#[inline]
+pub fn rem_euclid_near(x: f64, m: f64) -> f64 {
+    if (0.0..m).contains(&x) {
+        x
+    } else if (m..2.0 * m).contains(&x) {
+        x - m
+    } else if x > -m && x < 0.0 {
+        x + m
+    } else {
+        x.rem_euclid(m)
+    }
+}
+
 /// Cross-product matrix: `skew(a) * b == a × b`.
 pub fn skew(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
@@ -166,6 +202,58 @@ pub fn max_abs_diff(a: &Mat3, b: &Mat3) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_floor_and_remainder_are_bit_identical_to_std() {
+        let tau = std::f64::consts::TAU;
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            1.0,
+            -1.0,
+            0.999_999_999_999_999_9,
+            -1e-300,
+            1e-300,
+            4_503_599_627_370_495.5,
+            -4_503_599_627_370_495.5,
+            4_503_599_627_370_496.0,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            tau,
+            -tau,
+            2.0 * tau,
+            -2.0 * tau,
+            tau - 1e-15,
+            2.0 * tau - 1e-15,
+            -tau + 1e-15,
+            4.0 * std::f64::consts::PI,
+        ];
+        // A deterministic spread over many binades and both signs (xorshift).
+        let mut u: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..200_000 {
+            u ^= u << 13;
+            u ^= u >> 7;
+            u ^= u << 17;
+            let mag = (u >> 11) as f64 / (1u64 << 53) as f64 * 40.0 - 20.0;
+            let sign = if u & 1 == 0 { 1.0 } else { -1.0 };
+            xs.push(sign * 2f64.powf(mag));
+        }
+        for &x in &xs {
+            assert_eq!(floor_f64(x).to_bits(), x.floor().to_bits(), "floor {x:e}");
+            for m in [tau, 360.0, 1.0] {
+                assert_eq!(
+                    rem_euclid_near(x, m).to_bits(),
+                    x.rem_euclid(m).to_bits(),
+                    "rem_euclid {x:e} mod {m}"
+                );
+            }
+        }
+        assert!(floor_f64(f64::NAN).is_nan() && rem_euclid_near(f64::NAN, tau).is_nan());
+    }
 
     #[test]
     fn elementary_rotations_are_passive() {

@@ -46,7 +46,7 @@
 //! [`RnpMode::ReferenceCompatible`] reproduces that; [`RnpMode::Continuous`] evaluates everything
 //! at the requested time.
 
-use crate::math::{rot_x, rot_y, rot_z, Mat3, Vec3};
+use crate::math::{floor_f64, rot_x, rot_y, rot_z, Mat3, Vec3};
 use crate::time::{julian_centuries, TimeModel, SECONDS_PER_DAY};
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
@@ -293,12 +293,12 @@ const GMST_D3: f64 = -1.5e-24;
 /// Greenwich mean sidereal angle (rad, in [0, 2π)), IAU-1982 in UT1 only.
 pub fn gmst_rad(ut1_j2000_s: f64) -> f64 {
     // Whole UT1 days are whole turns of the "1 ×" term: drop them exactly before the polynomial.
-    let whole_days = (ut1_j2000_s / SECONDS_PER_DAY).floor();
+    let whole_days = floor_f64(ut1_j2000_s / SECONDS_PER_DAY);
     let day_fraction = (ut1_j2000_s - whole_days * SECONDS_PER_DAY) / SECONDS_PER_DAY;
     let d = whole_days + day_fraction;
     let turns =
         GMST_DAYS_AT_J2000 + day_fraction + ((GMST_D3 * d + GMST_D2) * d + GMST_EXTRA_RATE) * d;
-    (turns - turns.floor()) * TAU
+    (turns - floor_f64(turns)) * TAU
 }
 
 /// Sidereal rotation: GAST = GMST(UT1) + equation of the equinoxes of `pn`, and the matrix
@@ -438,7 +438,7 @@ impl EarthOrientation {
     pub fn pn_epoch_t_sim(&self, t_sim: f64) -> f64 {
         match self.mode {
             RnpMode::ReferenceCompatible { pn_interval_s } => {
-                ((t_sim / pn_interval_s) + 1e-9).floor() * pn_interval_s
+                floor_f64((t_sim / pn_interval_s) + 1e-9) * pn_interval_s
             }
             RnpMode::Continuous => t_sim,
         }

@@ -274,6 +274,12 @@ pub struct GravitySpec {
     pub order: usize,
     /// Gravity-gradient torque on the vehicle.
     pub gravity_gradient_torque: bool,
+    /// Degree and order of the non-spherical terms in the gradient tensor the torque uses
+    /// (JEOD's `gradient_degree`/`gradient_order`). The default 0 is the central field's
+    /// gradient alone, which is also the reference's default: none of its NESC runs sets them.
+    /// At most `degree` × `order`, and a degree of 1 is meaningless (no degree-1 terms).
+    pub gradient_degree: usize,
+    pub gradient_order: usize,
 }
 
 impl Default for GravitySpec {
@@ -284,6 +290,8 @@ impl Default for GravitySpec {
             degree: 0,
             order: 0,
             gravity_gradient_torque: false,
+            gradient_degree: 0,
+            gradient_order: 0,
         }
     }
 }
@@ -548,6 +556,32 @@ impl Scenario {
                 self.gravity.order, self.gravity.degree
             )));
         }
+        let g = &self.gravity;
+        if g.gradient_degree > 0 || g.gradient_order > 0 {
+            if g.model != GravityModelKind::SphericalHarmonics {
+                return Err(bad(format!(
+                    "gravity.gradient_degree {} / gradient_order {} need gravity.model = \"spherical-harmonics\"",
+                    g.gradient_degree, g.gradient_order
+                )));
+            }
+            if g.gradient_degree == 1 {
+                return Err(bad(
+                    "gravity.gradient_degree 1 has no terms (the field has none of degree 1): use 0 or ≥ 2".into(),
+                ));
+            }
+            if g.gradient_degree > g.degree || g.gradient_order > g.order {
+                return Err(bad(format!(
+                    "gravity.gradient_degree/order {}×{} exceed the field's degree/order {}×{}",
+                    g.gradient_degree, g.gradient_order, g.degree, g.order
+                )));
+            }
+            if g.gradient_order > g.gradient_degree {
+                return Err(bad(format!(
+                    "gravity.gradient_order {} exceeds gravity.gradient_degree {}",
+                    g.gradient_order, g.gradient_degree
+                )));
+            }
+        }
         if self.atmosphere.model == AtmosphereModelKind::Constant
             && !(self.atmosphere.density_kg_m3 >= 0.0 && self.atmosphere.density_kg_m3.is_finite())
         {
@@ -674,6 +708,45 @@ mod tests {
         let mut sc = case("2").unwrap();
         sc.vehicle.inertia_kg_m2[0][1] = 1.0;
         assert!(sc.validate().unwrap_err().to_string().contains("symmetric"));
+    }
+
+    #[test]
+    fn gradient_degree_and_order_are_checked_against_the_field() {
+        let msg = |f: &dyn Fn(&mut GravitySpec)| {
+            let mut sc = case("FULL").unwrap();
+            f(&mut sc.gravity);
+            sc.validate().map_err(|e| e.to_string())
+        };
+        assert!(msg(&|g| (g.gradient_degree, g.gradient_order) = (8, 8)).is_ok());
+        assert!(msg(&|g| (g.gradient_degree, g.gradient_order) = (4, 2)).is_ok());
+        type Edit<'a> = &'a dyn Fn(&mut GravitySpec);
+        let cases: [(Edit, &str); 5] = [
+            (&|g| g.gradient_degree = 1, "has no terms"),
+            (
+                &|g| g.gradient_degree = 9,
+                "exceed the field's degree/order 8×8",
+            ),
+            (
+                &|g| (g.gradient_degree, g.gradient_order) = (4, 5),
+                "exceeds gravity.gradient_degree 4",
+            ),
+            (
+                &|g| (g.order, g.gradient_degree, g.gradient_order) = (2, 4, 3),
+                "exceed the field's",
+            ),
+            (
+                &|g| g.model = GravityModelKind::PointMass,
+                "need gravity.model",
+            ),
+        ];
+        for (k, (f, want)) in cases.iter().enumerate() {
+            let set = |g: &mut GravitySpec| {
+                (g.gradient_degree, g.gradient_order) = (2, 2);
+                f(g)
+            };
+            let err = msg(&set).unwrap_err();
+            assert!(err.contains(want), "case {k}: {err}");
+        }
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! one integration step, the applied loads over one step) are computed once into a
 //! [`StepContext`] at the start of each step and reused by every derivative call of that step.
 
-use crate::atmosphere::{Atmosphere, AtmosphereError};
+use crate::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
 use crate::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
 use crate::drag::{drag_acceleration, EARTH_ROTATION_RATE};
 use crate::dynamics::{
@@ -133,18 +133,46 @@ struct Models {
     atmosphere: Option<Atmosphere>,
     /// Cd·A/m, m²/kg, when drag is on.
     drag_cda_over_m: Option<f64>,
-    gg_torque: bool,
+    /// Gravity-gradient torque on, and where its tensor comes from.
+    gg_torque: Option<GradientSource>,
+}
+
+/// The gradient tensor of the gravity-gradient torque (scenario `gravity.gradient_degree` and
+/// `gradient_order`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum GradientSource {
+    /// μ/r³ (3 r̂r̂ᵀ − 1), the central field alone (gradient degree 0, the reference's default).
+    Central,
+    /// The harmonics evaluation itself (gradient degree and order = the field's).
+    Field,
+    /// A second evaluator truncated to the gradient degree and order.
+    Truncated,
 }
 
 /// Mutable evaluation scratch (the harmonics evaluator keeps fixed work arrays).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 struct Scratch {
     harmonics: Option<SphericalHarmonicGravity>,
+    /// The field truncated to the gradient degree and order ([`GradientSource::Truncated`]).
+    gradient_harmonics: Option<SphericalHarmonicGravity>,
     /// Time-only quantities of the last two distinct derivative times. RK4 evaluates at three
     /// distinct times per step (t, t + h/2 twice, t + h = the next step's t), so this halves
     /// the Earth-rotation and ephemeris work without changing a bit of the result.
     time_memo: [Option<TimeMemo>; 2],
     memo_next: usize,
+    /// MET's solar terms of the current UTC date.
+    met_day: MetDayMemo,
+}
+
+impl Scratch {
+    /// The memo's Earth attitude at `t` for the precession–nutation epoch `pn_epoch`, if held.
+    fn earth_at(&self, t: f64, pn_epoch: f64) -> Option<EarthAttitude> {
+        self.time_memo
+            .iter()
+            .flatten()
+            .find(|m| m.t == t && m.pn_epoch == pn_epoch)
+            .and_then(|m| m.earth)
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -222,18 +250,39 @@ impl Simulation {
                 pn_interval_s: sc.earth.rnp_interval_s,
             }
         };
-        let harmonics = match sc.gravity.model {
-            GravityModelKind::PointMass => None,
+        let g = &sc.gravity;
+        let (harmonics, gradient_harmonics) = match g.model {
+            GravityModelKind::PointMass => (None, None),
             GravityModelKind::SphericalHarmonics => {
-                let path = data.file(&sc.gravity.field);
+                let path = data.file(&g.field);
                 let field =
                     GravityField::from_gfc_file(&path).map_err(|e| data_err(e.to_string()))?;
-                let sh = SphericalHarmonicGravity::new(&field, sc.gravity.degree, sc.gravity.order)
-                    .map_err(|e| data_err(format!("{}: {e}", path.display())))?;
                 // The reference evaluates the field with the point-mass μ (see gravity module).
-                Some(sh.with_gm(sc.earth.mu_m3_s2))
+                let evaluator = |degree, order| {
+                    SphericalHarmonicGravity::new(&field, degree, order)
+                        .map(|sh| sh.with_gm(sc.earth.mu_m3_s2))
+                        .map_err(|e| data_err(format!("{}: {e}", path.display())))
+                };
+                let truncated = g.gravity_gradient_torque
+                    && g.gradient_degree > 0
+                    && (g.gradient_degree, g.gradient_order) != (g.degree, g.order);
+                let gradient = if truncated {
+                    Some(evaluator(g.gradient_degree, g.gradient_order)?)
+                } else {
+                    None
+                };
+                (Some(evaluator(g.degree, g.order)?), gradient)
             }
         };
+        let gg_torque = g.gravity_gradient_torque.then(|| {
+            if gradient_harmonics.is_some() {
+                GradientSource::Truncated
+            } else if harmonics.is_some() && g.gradient_degree > 0 {
+                GradientSource::Field
+            } else {
+                GradientSource::Central
+            }
+        });
         let ephemeris = if sc.third_body.sun || sc.third_body.moon {
             let path = data.file(&sc.third_body.ephemeris);
             let e = Ephemeris::load(&path).map_err(|e| data_err(e.to_string()))?;
@@ -277,7 +326,7 @@ impl Simulation {
             gm_moon,
             atmosphere,
             drag_cda_over_m,
-            gg_torque: sc.gravity.gravity_gradient_torque,
+            gg_torque,
         };
         let r = Vec3::from(sc.orbit.position_j2000_m);
         let vel = Vec3::from(sc.orbit.velocity_j2000_m_s);
@@ -313,8 +362,10 @@ impl Simulation {
             models,
             scratch: Scratch {
                 harmonics,
+                gradient_harmonics,
                 time_memo: [None; 2],
                 memo_next: 0,
+                met_day: MetDayMemo::default(),
             },
             state,
             t: 0.0,
@@ -371,7 +422,9 @@ impl Simulation {
     /// the external inputs, precession–nutation, and the step-start atmosphere.
     pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
         let mut memo = std::mem::take(&mut self.pn_memo);
-        let res = self.context_with(t, &mut memo);
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let res = self.context_with(t, &mut memo, &mut scratch);
+        self.scratch = scratch;
         self.pn_memo = memo;
         let (ctx, warning) = res?;
         if let Some(AirError::AboveModel {
@@ -394,11 +447,12 @@ impl Simulation {
     }
 
     /// [`Self::step_context`] without side effects on the simulation: the precession–nutation
-    /// memo is the caller's, and a warning is returned rather than recorded.
+    /// memo and the scratch are the caller's, and a warning is returned rather than recorded.
     fn context_with(
         &self,
         t: f64,
         pn_memo: &mut PnCache,
+        scratch: &mut Scratch,
     ) -> Result<(StepContext, Option<AirError>), SimError> {
         let mut ctx = self.loads_context(t);
         // The memo survives across steps, so the nutation series runs once per 60 s; the
@@ -410,13 +464,20 @@ impl Simulation {
         // Continuous scheduling re-evaluates the atmosphere at every derivative call; the
         // step-start evaluation still checks its range, so a violation is reported or fails here.
         if let Some(atm) = &self.models.atmosphere {
-            let earth = self.models.earth.evaluate_in_step(t, t, pn_memo);
+            // The previous step's last derivative call was at this time: its Earth attitude is
+            // the one needed here unless precession–nutation has just been refreshed.
+            let pn_epoch = self.models.earth.pn_epoch_t_sim(t);
+            let earth = match scratch.earth_at(t, pn_epoch) {
+                Some(e) => e,
+                None => self.models.earth.evaluate_in_step(t, t, pn_memo),
+            };
             let air = match air_state(
                 atm,
                 &self.models.time,
                 t,
                 &self.state.r_j2000_m,
                 &earth.t_j2000_to_fixed,
+                &mut scratch.met_day,
             ) {
                 Ok(a) => a,
                 Err(e @ AirError::AboveModel { .. }) => {
@@ -660,11 +721,11 @@ impl Simulation {
     pub fn outputs(&self) -> Outputs {
         let st = &self.state;
         let mut memo = self.pn_memo.clone();
-        let mut ctx = match self.context_with(self.t, &mut memo) {
+        let mut scratch = self.scratch.clone();
+        let mut ctx = match self.context_with(self.t, &mut memo, &mut scratch) {
             Ok((c, _)) => c,
             Err(_) => self.loads_context(self.t),
         };
-        let mut scratch = self.scratch.clone();
         let ev = self
             .models
             .evaluate(self.t, st, &mut ctx, &mut scratch, true);
@@ -756,10 +817,12 @@ fn air_state(
     t: f64,
     r_j2000: &Vec3,
     t_j2000_to_fixed: &Mat3,
+    met_day: &mut MetDayMemo,
 ) -> Result<AirState, AirError> {
     let g = fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000));
     let wind = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(r_j2000);
-    match atm.evaluate(time.utc_j2000_s(t), g.lat_rad, g.lon_rad, g.alt_m) {
+    let utc = time.utc_j2000_s(t);
+    match atm.evaluate_memo(met_day, utc, g.lat_rad, g.lon_rad, g.alt_m) {
         Ok(a) => Ok(AirState {
             density_kg_m3: a.density,
             temperature_k: a.temperature.unwrap_or(0.0),
@@ -833,13 +896,19 @@ impl Models {
             (Some(sh), Some(e)) => {
                 let tf = &e.t_j2000_to_fixed;
                 let rf = tf * r;
-                if self.gg_torque {
-                    let g = sh.evaluate_with_gradient(&rf);
-                    gradient_fixed = g.gradient;
-                    tf.transpose() * g.acceleration
-                } else {
-                    tf.transpose() * sh.acceleration(&rf)
-                }
+                let a = match (self.gg_torque, &mut scratch.gradient_harmonics) {
+                    (Some(GradientSource::Field), _) => {
+                        let g = sh.evaluate_with_gradient(&rf);
+                        gradient_fixed = g.gradient;
+                        g.acceleration
+                    }
+                    (Some(GradientSource::Truncated), Some(shg)) => {
+                        gradient_fixed = shg.evaluate_with_gradient(&rf).gradient;
+                        sh.acceleration(&rf)
+                    }
+                    _ => sh.acceleration(&rf),
+                };
+                tf.transpose() * a
             }
             _ => point_mass_gravity(r, self.mu),
         };
@@ -857,8 +926,15 @@ impl Models {
         let mut nongrav = force_j2000 / self.mp.mass_kg;
         let air = match (&self.atmosphere, self.continuous, &earth) {
             (Some(atm), true, Some(e)) => Some(
-                air_state(atm, &self.time, t, r, &e.t_j2000_to_fixed)
-                    .unwrap_or_else(|err| err.fallback()),
+                air_state(
+                    atm,
+                    &self.time,
+                    t,
+                    r,
+                    &e.t_j2000_to_fixed,
+                    &mut scratch.met_day,
+                )
+                .unwrap_or_else(|err| err.fallback()),
             ),
             (Some(_), false, _) => ctx.air,
             _ => None,
@@ -871,7 +947,8 @@ impl Models {
         }
         ev.air = air;
         let mut torque = ctx.torque_body_nm;
-        if self.gg_torque {
+        if self.gg_torque.is_some() {
+            // The central-field tensor has the closed form of the spherical torque.
             torque += match (gradient_fixed, &earth) {
                 (Some(g), Some(e)) => {
                     let tb_f = t_body * e.t_j2000_to_fixed.transpose();
@@ -950,6 +1027,51 @@ mod tests {
             err.to_string().contains("/nonexistent/earth_GEMT1.gfc"),
             "{err}"
         );
+    }
+
+    /// Gravity-gradient torque of FULL at t = 0 with the given gradient degree and order.
+    fn full_torque(gradient: (usize, usize)) -> Vec3 {
+        let mut sc = crate::scenario::case("FULL").unwrap();
+        (sc.gravity.gradient_degree, sc.gravity.gradient_order) = gradient;
+        let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+        let mut ctx = sim.step_context(0.0).unwrap();
+        let st = sim.state;
+        sim.models
+            .evaluate(0.0, &st, &mut ctx, &mut sim.scratch, false)
+            .loads
+            .torque_body
+    }
+
+    #[test]
+    fn gravity_gradient_tensor_follows_the_gradient_degree() {
+        // Degree 0 (FULL's setting, the reference's default): the central field's torque.
+        let sc = crate::scenario::case("FULL").unwrap();
+        let sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+        let st = sim.state();
+        let central = crate::gravity_torque::spherical_earth_torque(
+            &(st.t_j2000_to_body() * st.r_j2000_m),
+            sc.earth.mu_m3_s2,
+            &sim.mass_properties().inertia_kg_m2,
+        );
+        assert_eq!(full_torque((0, 0)), central);
+        // The non-spherical part of the torque is mostly J2's: the field's own 8×8 tensor and
+        // the J2-only truncated evaluator add nearly the same correction (~1e-3..1e-2 of the
+        // central torque) and differ by the degree ≥ 3 and tesseral terms, each a few 1e-3 of
+        // J2 (J3/J2 ≈ 2.3e-3, C̄22/C̄20 ≈ 5e-3).
+        let d8 = full_torque((8, 8)) - central;
+        let d2 = full_torque((2, 0)) - central;
+        let rel = d8.norm() / central.norm();
+        println!(
+            "non-spherical torque {rel:.3e} of the central; J2-only vs 8×8 {:.3e}",
+            (d8 - d2).norm() / d8.norm()
+        );
+        assert!((1e-4..1e-2).contains(&rel), "{rel}");
+        assert!((d8 - d2).norm() < 3e-2 * d8.norm(), "{d8} vs {d2}");
+        assert!((d8 - d2).norm() > 1e-4 * d8.norm(), "{d8} vs {d2}");
+        // 4×4 truncated differs from both.
+        let d4 = full_torque((4, 4)) - central;
+        assert!(d4 != d8 && d4 != d2);
+        assert!((d8 - d4).norm() < (d8 - d2).norm());
     }
 
     #[test]

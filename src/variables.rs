@@ -240,6 +240,31 @@ macro_rules! bool_param {
     };
 }
 
+/// A non-negative integer parameter stored as a `usize` scenario field.
+macro_rules! count_param {
+    ($vr:expr, $name:literal, $desc:literal, |$s:ident| $place:expr) => {
+        Variable {
+            vr: $vr,
+            name: $name,
+            ty: VarType::Integer,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: $desc,
+            access: Access::Integer {
+                get: |$s: &Scenario| $place as i32,
+                set: |$s: &mut Scenario, v: i32| {
+                    if v < 0 {
+                        return Err(format!(concat!($name, " must be >= 0, got {}"), v));
+                    }
+                    $place = v as usize;
+                    Ok(())
+                },
+            },
+        }
+    };
+}
+
 fn inertia_set(s: &mut Scenario, i: usize, j: usize, v: f64) {
     s.vehicle.inertia_kg_m2[i][j] = v;
     s.vehicle.inertia_kg_m2[j][i] = v;
@@ -372,6 +397,8 @@ fn build_table() -> Vec<Variable> {
                 },
             },
         },
+        count_param!(42, "gravityGradientDegree", "Degree of the non-spherical terms in the gravity-gradient torque's tensor (<= gravityDegree; 0 = central field only, the reference's default) (overrides the scenario when set)", |s| s.gravity.gradient_degree),
+        count_param!(43, "gravityGradientOrder", "Order of the non-spherical terms in the gravity-gradient torque's tensor (<= gravityGradientDegree, <= gravityOrder) (overrides the scenario when set)", |s| s.gravity.gradient_order),
         bool_param!(50, "gravityGradientTorque", "Gravity-gradient torque on the vehicle (overrides the scenario when set)", |s| s.gravity.gravity_gradient_torque),
         bool_param!(51, "sunGravity", "Third-body gravity of the Sun (overrides the scenario when set)", |s| s.third_body.sun),
         bool_param!(52, "moonGravity", "Third-body gravity of the Moon (overrides the scenario when set)", |s| s.third_body.moon),

@@ -38,6 +38,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 use super::AtmosphereError;
 use crate::geodetic::Geodetic;
+use crate::math::{floor_f64, rem_euclid_near};
 use crate::time::{JD_J2000, SECONDS_PER_DAY};
 
 /// Lowest altitude of the model, m.
@@ -196,6 +197,29 @@ pub struct SolarAngles {
     /// output is reproduced only with the day number (20 for 20 January; 19.8 gives T∞ 0.06 K
     /// lower), which is also what the reference does.
     pub day_of_year: f64,
+    /// The date's two factors of the semiannual temperature variation (eqs. 23–25):
+    /// ΔT_S = 2.41 + F̄10.7 · f₀ · f₁, the amplitude and the phase term. Functions of
+    /// `day_of_year` alone.
+    pub semiannual_factors: [f64; 2],
+}
+
+/// The quantities of [`solar_angles`] that change only from one UTC day to the next, kept
+/// between calls by a caller that evaluates MET repeatedly ([`MetModel::evaluate_memo`]): a
+/// step-by-step run recomputes them once a day instead of once a step, with the same values.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct MetDayMemo(Option<DayTerms>);
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct DayTerms {
+    /// Whole UTC days since 1970-01-01 of the date these terms belong to.
+    day_index: f64,
+    /// Reference solar routine: Julian centuries from J1900.0 to 0h UTC, sin and cos of the
+    /// obliquity of that date.
+    t_centuries: f64,
+    sin_eps: f64,
+    cos_eps: f64,
+    day_of_year: f64,
+    semiannual_factors: [f64; 2],
 }
 
 impl MetModel {
@@ -219,8 +243,27 @@ impl MetModel {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<MetState, AtmosphereError> {
+        self.evaluate_memo(
+            &mut MetDayMemo::default(),
+            utc_j2000_s,
+            latitude_rad,
+            longitude_rad,
+            altitude_m,
+        )
+    }
+
+    /// [`MetModel::evaluate`] keeping the date's solar terms in `memo` between calls (same
+    /// values, less work for a caller stepping through time).
+    pub fn evaluate_memo(
+        &self,
+        memo: &mut MetDayMemo,
+        utc_j2000_s: f64,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<MetState, AtmosphereError> {
         check_altitude(altitude_m)?;
-        let sun = solar_angles(utc_j2000_s, self.solar_position);
+        let sun = solar_angles_memo(utc_j2000_s, self.solar_position, memo);
         self.evaluate_with_sun(&sun, latitude_rad, longitude_rad, altitude_m)
     }
 
@@ -253,7 +296,7 @@ impl MetModel {
             latitude_rad,
             sun.declination,
             hour_angle,
-            sun.day_of_year,
+            sun.semiannual_factors,
         );
         if !t_inf.is_finite() {
             return Err(AtmosphereError::NonFiniteInput);
@@ -305,7 +348,7 @@ fn check_altitude(altitude_m: f64) -> Result<(), AtmosphereError> {
 
 /// Wrap an angle to (−π, π].
 fn wrap_pi(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(TAU) - PI;
+    let w = rem_euclid_near(a + PI, TAU) - PI;
     if w <= -PI {
         w + TAU
     } else {
@@ -343,34 +386,48 @@ const JD_1970: f64 = 2_440_587.5;
 
 /// Solar declination, Greenwich hour angle and day-of-year count at UTC `utc_j2000_s`.
 pub fn solar_angles(utc_j2000_s: f64, model: SolarPositionModel) -> SolarAngles {
+    solar_angles_memo(utc_j2000_s, model, &mut MetDayMemo::default())
+}
+
+/// [`solar_angles`] with the date's terms taken from `memo` when it holds the same UTC day
+/// (and stored there otherwise).
+pub fn solar_angles_memo(
+    utc_j2000_s: f64,
+    model: SolarPositionModel,
+    memo: &mut MetDayMemo,
+) -> SolarAngles {
     // Split into whole UTC days (since 1970-01-01) and the fraction of the day, keeping the
     // fraction exact from the seconds count rather than from a Julian date.
     let secs_since_1970 = utc_j2000_s + (JD_J2000 - JD_1970) * SECONDS_PER_DAY;
-    let day_index = (secs_since_1970 / SECONDS_PER_DAY).floor();
+    let day_index = floor_f64(secs_since_1970 / SECONDS_PER_DAY);
     let fraction_of_day = (secs_since_1970 - day_index * SECONDS_PER_DAY) / SECONDS_PER_DAY;
-    let day_index_i = day_index as i64;
     let jd_midnight = JD_1970 + day_index;
-    let days_into_year = (day_index_i - year_start_days(day_index_i)) as f64; // 0 on 1 January
+    let day = match memo.0 {
+        Some(d) if d.day_index == day_index => d,
+        _ => {
+            let d = day_terms(day_index);
+            memo.0 = Some(d);
+            d
+        }
+    };
     let deg = PI / 180.0;
-    match model {
+    let (declination, greenwich_hour_angle) = match model {
         SolarPositionModel::Reference => {
-            // Julian centuries from J1900.0 (JD 2415020.0) to 0h UTC of the date.
-            let t = (jd_midnight - 2_415_020.0) / 36_525.0;
+            let t = day.t_centuries;
             // Days since 1956-12-31 0h UTC.
             let fmjd = jd_midnight - 2_435_838.5 + fraction_of_day;
             let lambda = (0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407)
                 .rem_euclid(TAU);
-            let eps = (23.4523 - 0.013 * t) * deg;
-            let declination = (lambda.sin() * eps.sin()).asin();
-            let right_ascension = (eps.cos() * lambda.sin()).atan2(lambda.cos());
+            let (sin_lambda, cos_lambda) = lambda.sin_cos();
+            let declination = (sin_lambda * day.sin_eps).asin();
+            let right_ascension = (day.cos_eps * sin_lambda).atan2(cos_lambda);
             let minutes = fraction_of_day * 1440.0;
             let gmst_deg =
                 99.690_983_3 + 36_000.768_92 * t + 0.000_387_08 * t * t + 0.250_684_477 * minutes;
-            SolarAngles {
+            (
                 declination,
-                greenwich_hour_angle: wrap_pi(gmst_deg.rem_euclid(360.0) * deg - right_ascension),
-                day_of_year: days_into_year + 1.0,
-            }
+                wrap_pi(gmst_deg.rem_euclid(360.0) * deg - right_ascension),
+            )
         }
         SolarPositionModel::MetV2 => {
             let n = jd_midnight + fraction_of_day - JD_J2000;
@@ -382,12 +439,41 @@ pub fn solar_angles(utc_j2000_s: f64, model: SolarPositionModel) -> SolarAngles 
             let alpha = (eps.cos() * lambda.sin()).atan2(lambda.cos());
             let e = wrap_pi(l * deg - alpha);
             let minutes = fraction_of_day * 1440.0;
-            SolarAngles {
-                declination,
-                greenwich_hour_angle: wrap_pi((minutes / 4.0 - 180.0) * deg + e),
-                day_of_year: days_into_year + 1.0,
-            }
+            (declination, wrap_pi((minutes / 4.0 - 180.0) * deg + e))
         }
+    };
+    SolarAngles {
+        declination,
+        greenwich_hour_angle,
+        day_of_year: day.day_of_year,
+        semiannual_factors: day.semiannual_factors,
+    }
+}
+
+/// The terms of one UTC date (`day_index` whole days since 1970-01-01).
+fn day_terms(day_index: f64) -> DayTerms {
+    let day_index_i = day_index as i64;
+    let jd_midnight = JD_1970 + day_index;
+    let day_of_year = (day_index_i - year_start_days(day_index_i)) as f64 + 1.0; // 1 on 1 January
+                                                                                 // Reference solar routine: Julian centuries from J1900.0 (JD 2415020.0) to 0h UTC.
+    let t_centuries = (jd_midnight - 2_415_020.0) / 36_525.0;
+    let eps = (23.4523 - 0.013 * t_centuries) * (PI / 180.0);
+    // Eqs. 23, 24: semiannual variation, without its F̄10.7 factor.
+    let year_frac = day_of_year / TROPICAL_YEAR_D;
+    let tau_s = year_frac
+        + 0.1145
+            * ((0.5 * (1.0 + (TAU * year_frac + 342.3_f64.to_radians()).sin())).powf(2.16) - 0.5);
+    let semiannual_factors = [
+        0.349 + 0.206 * (TAU * tau_s + 226.5_f64.to_radians()).sin(),
+        (2.0 * TAU * tau_s + 247.6_f64.to_radians()).sin(),
+    ];
+    DayTerms {
+        day_index,
+        t_centuries,
+        sin_eps: eps.sin(),
+        cos_eps: eps.cos(),
+        day_of_year,
+        semiannual_factors,
     }
 }
 
@@ -399,7 +485,7 @@ fn exospheric_temperature(
     latitude: f64,
     declination: f64,
     hour_angle: f64,
-    day_of_year: f64,
+    semiannual_factors: [f64; 2],
 ) -> f64 {
     // Eq. 19: night-time minimum global exospheric temperature.
     let tc = 383.0 + 3.32 * f107_avg + 1.8 * (f107 - f107_avg);
@@ -421,15 +507,9 @@ fn exospheric_temperature(
         GeomagneticIndex::Kp(kp) => 28.0 * kp + 0.03 * kp.exp(),
         GeomagneticIndex::Ap(ap) => ap + 100.0 * (1.0 - (-0.08 * ap).exp()),
     };
-    // Eqs. 23, 24: semiannual variation.
-    let year_frac = day_of_year / TROPICAL_YEAR_D;
-    let tau_s = year_frac
-        + 0.1145
-            * ((0.5 * (1.0 + (TAU * year_frac + 342.3_f64.to_radians()).sin())).powf(2.16) - 0.5);
-    let dts = 2.41
-        + f107_avg
-            * (0.349 + 0.206 * (TAU * tau_s + 226.5_f64.to_radians()).sin())
-            * (2.0 * TAU * tau_s + 247.6_f64.to_radians()).sin();
+    // Eqs. 23–25: semiannual variation (its date factor from the solar angles).
+    let [f0, f1] = semiannual_factors;
+    let dts = 2.41 + f107_avg * f0 * f1;
     tl + dtg + dts
 }
 

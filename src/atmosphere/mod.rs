@@ -9,8 +9,8 @@ pub mod met;
 mod reference_6b;
 
 pub use met::{
-    GeomagneticIndex, MetModel, MetState, MetThermodynamics, SolarAngles, SolarPositionModel,
-    SpeciesDensities, MET_MAX_ALTITUDE_M, MET_MIN_ALTITUDE_M,
+    GeomagneticIndex, MetDayMemo, MetModel, MetState, MetThermodynamics, SolarAngles,
+    SolarPositionModel, SpeciesDensities, MET_MAX_ALTITUDE_M, MET_MIN_ALTITUDE_M,
 };
 
 use thiserror::Error;
@@ -87,9 +87,29 @@ impl Atmosphere {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<AtmosphereSample, AtmosphereError> {
+        let mut memo = MetDayMemo::default();
+        self.evaluate_memo(
+            &mut memo,
+            utc_j2000_s,
+            latitude_rad,
+            longitude_rad,
+            altitude_m,
+        )
+    }
+
+    /// [`Atmosphere::evaluate`] keeping MET's date terms in `memo` between calls.
+    pub fn evaluate_memo(
+        &self,
+        memo: &mut MetDayMemo,
+        utc_j2000_s: f64,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<AtmosphereSample, AtmosphereError> {
         match *self {
             Atmosphere::Met { f107, f107_avg, ap } => {
-                let s = MetModel::new(f107, f107_avg, ap).evaluate(
+                let s = MetModel::new(f107, f107_avg, ap).evaluate_memo(
+                    memo,
                     utc_j2000_s,
                     latitude_rad,
                     longitude_rad,
