@@ -7,7 +7,9 @@
 //! derivative calls, an 8-hour run at 32 Hz makes 921 600 steps.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use sixdof::atmosphere::met::{solar_angles, MetModel, SolarPositionModel};
+use sixdof::atmosphere::met::{
+    solar_angles, solar_angles_memo, MetDayMemo, MetModel, SolarPositionModel,
+};
 use sixdof::atmosphere::Atmosphere;
 use sixdof::drag::{drag_acceleration, EARTH_ROTATION_RATE};
 use sixdof::dynamics::{
@@ -194,21 +196,29 @@ fn atmosphere(c: &mut Criterion, f: &Fixture) {
     g.bench_function("geodetic conversion (WGS-84)", |b| {
         b.iter(|| fixed_to_geodetic(black_box(&rf)))
     });
-    g.bench_function("MET solar angles (time only)", |b| {
+    g.bench_function("MET solar angles (time only, a new date each call)", |b| {
         b.iter(|| solar_angles(black_box(utc), SolarPositionModel::Reference))
     });
+    let mut day = MetDayMemo::default();
+    g.bench_function(
+        "MET solar angles (time only, the date's terms memoised)",
+        |b| b.iter(|| solar_angles_memo(black_box(utc), SolarPositionModel::Reference, &mut day)),
+    );
     g.bench_function("MET given the solar angles (position part)", |b| {
         b.iter(|| met.evaluate_with_sun(&sun, black_box(geo.lat_rad), geo.lon_rad, geo.alt_m))
     });
     g.bench_function("MET evaluate (solar angles + position part)", |b| {
         b.iter(|| atm.evaluate(black_box(utc), geo.lat_rad, geo.lon_rad, geo.alt_m))
     });
-    // What the step-start `air_state` of the simulation does: geodetic point, MET, wind.
+    // What the step-start `air_state` of the simulation does: geodetic point, MET with the
+    // date's solar terms memoised (they change once a day), wind.
+    let mut day = MetDayMemo::default();
     g.bench_function("step-start air state (geodetic + MET + wind)", |b| {
         b.iter(|| {
             let gg = fixed_to_geodetic(&(black_box(&f.t_fixed) * black_box(&r)));
             let wind = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(&r);
-            (atm.evaluate(utc, gg.lat_rad, gg.lon_rad, gg.alt_m), wind)
+            let a = atm.evaluate_memo(&mut day, utc, gg.lat_rad, gg.lon_rad, gg.alt_m);
+            (a, wind)
         })
     });
     g.finish();

@@ -56,10 +56,21 @@ fn whole_case(c: &mut Criterion) {
     g.sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(20));
-    for case in ["2", "FULL"] {
-        let sc = scenario::case(case).expect("case");
+    // FULL as the case defines it (torque from the central field's gradient, the reference's
+    // default) and with the field's own 8×8 gradient tensor.
+    let mut full_8x8 = scenario::case("FULL").expect("case");
+    (
+        full_8x8.gravity.gradient_degree,
+        full_8x8.gravity.gradient_order,
+    ) = (8, 8);
+    let runs = [
+        ("case 2", scenario::case("2").expect("case")),
+        ("case FULL", scenario::case("FULL").expect("case")),
+        ("case FULL, 8x8 gradient tensor", full_8x8),
+    ];
+    for (label, sc) in runs {
         let data = DataDir::default_for_cli();
-        g.bench_function(format!("case {case}"), |b| {
+        g.bench_function(label, |b| {
             b.iter(|| {
                 let mut sim = Simulation::new(&sc, &data).expect("builds");
                 sim.run(|_| {}).expect("runs")

@@ -150,7 +150,7 @@ enum GradientSource {
 }
 
 /// Mutable evaluation scratch (the harmonics evaluator keeps fixed work arrays).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 struct Scratch {
     harmonics: Option<SphericalHarmonicGravity>,
     /// The field truncated to the gradient degree and order ([`GradientSource::Truncated`]).
@@ -422,9 +422,12 @@ impl Simulation {
     /// the external inputs, precession–nutation, and the step-start atmosphere.
     pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
         let mut memo = std::mem::take(&mut self.pn_memo);
-        let mut scratch = std::mem::take(&mut self.scratch);
-        let res = self.context_with(t, &mut memo, &mut scratch);
-        self.scratch = scratch;
+        let mut day = self.scratch.met_day;
+        let earth = self
+            .scratch
+            .earth_at(t, self.models.earth.pn_epoch_t_sim(t));
+        let res = self.context_with(t, &mut memo, &mut day, earth);
+        self.scratch.met_day = day;
         self.pn_memo = memo;
         let (ctx, warning) = res?;
         if let Some(AirError::AboveModel {
@@ -447,12 +450,15 @@ impl Simulation {
     }
 
     /// [`Self::step_context`] without side effects on the simulation: the precession–nutation
-    /// memo and the scratch are the caller's, and a warning is returned rather than recorded.
+    /// and MET date memos are the caller's, and a warning is returned rather than recorded.
+    /// `earth_at_t`: the Earth attitude at `t` for this step's precession–nutation, when the
+    /// caller holds it (the previous step's last derivative call was at `t`).
     fn context_with(
         &self,
         t: f64,
         pn_memo: &mut PnCache,
-        scratch: &mut Scratch,
+        met_day: &mut MetDayMemo,
+        earth_at_t: Option<EarthAttitude>,
     ) -> Result<(StepContext, Option<AirError>), SimError> {
         let mut ctx = self.loads_context(t);
         // The memo survives across steps, so the nutation series runs once per 60 s; the
@@ -464,10 +470,7 @@ impl Simulation {
         // Continuous scheduling re-evaluates the atmosphere at every derivative call; the
         // step-start evaluation still checks its range, so a violation is reported or fails here.
         if let Some(atm) = &self.models.atmosphere {
-            // The previous step's last derivative call was at this time: its Earth attitude is
-            // the one needed here unless precession–nutation has just been refreshed.
-            let pn_epoch = self.models.earth.pn_epoch_t_sim(t);
-            let earth = match scratch.earth_at(t, pn_epoch) {
+            let earth = match earth_at_t {
                 Some(e) => e,
                 None => self.models.earth.evaluate_in_step(t, t, pn_memo),
             };
@@ -477,7 +480,7 @@ impl Simulation {
                 t,
                 &self.state.r_j2000_m,
                 &earth.t_j2000_to_fixed,
-                &mut scratch.met_day,
+                met_day,
             ) {
                 Ok(a) => a,
                 Err(e @ AirError::AboveModel { .. }) => {
@@ -722,7 +725,7 @@ impl Simulation {
         let st = &self.state;
         let mut memo = self.pn_memo.clone();
         let mut scratch = self.scratch.clone();
-        let mut ctx = match self.context_with(self.t, &mut memo, &mut scratch) {
+        let mut ctx = match self.context_with(self.t, &mut memo, &mut scratch.met_day, None) {
             Ok((c, _)) => c,
             Err(_) => self.loads_context(self.t),
         };
