@@ -208,7 +208,16 @@ fn atmosphere(c: &mut Criterion, f: &Fixture) {
         b.iter(|| met.evaluate_with_sun(&sun, black_box(geo.lat_rad), geo.lon_rad, geo.alt_m))
     });
     g.bench_function("MET evaluate (solar angles + position part)", |b| {
-        b.iter(|| atm.evaluate(black_box(utc), geo.lat_rad, geo.lon_rad, geo.alt_m))
+        b.iter(|| {
+            let mut day = MetDayMemo::default();
+            atm.evaluate(
+                &mut day,
+                black_box(utc),
+                geo.lat_rad,
+                geo.lon_rad,
+                geo.alt_m,
+            )
+        })
     });
     // What the step-start `air_state` of the simulation does: geodetic point, MET with the
     // date's solar terms memoised (they change once a day), wind.
@@ -217,7 +226,7 @@ fn atmosphere(c: &mut Criterion, f: &Fixture) {
         b.iter(|| {
             let gg = fixed_to_geodetic(&(black_box(&f.t_fixed) * black_box(&r)));
             let wind = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(&r);
-            let a = atm.evaluate_memo(&mut day, utc, gg.lat_rad, gg.lon_rad, gg.alt_m);
+            let a = atm.evaluate(&mut day, utc, gg.lat_rad, gg.lon_rad, gg.alt_m);
             (a, wind)
         })
     });

@@ -494,63 +494,45 @@ impl Ephemeris {
 
     #[inline]
     fn eval_in_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
-        self.eval_record(i, body, t)
+        self.eval_record::<true>(i, body, t)
     }
 
-    /// Positions (km) of the Sun, the EMB and the Moon at `t` from record `i`: the position
-    /// recurrence of [`Self::eval_record`] alone, in the same order (so the same values).
+    /// Positions (km) of the Sun, the EMB and the Moon at `t` from record `i`.
     #[inline]
     fn positions_in_record(&self, i: usize, t: f64) -> [Vec3; 3] {
-        let rec_start = self.start_s + i as f64 * self.record_s;
-        std::array::from_fn(|b| {
-            let lay = &self.bodies[b];
-            let (k, x) = self.subinterval(lay, t - rec_start);
-            let n = lay.n_coef;
-            let base = i * self.record_len + lay.offset + k * 3 * n;
-            let c = &self.coeffs[base..base + 3 * n];
-            let (cx, rest) = c.split_at(n);
-            let (cy, cz) = rest.split_at(n);
-            let mut pos = [cx[0] + cx[1] * x, cy[0] + cy[1] * x, cz[0] + cz[1] * x];
-            let (mut t_prev, mut t_cur) = (1.0, x);
-            let two_x = 2.0 * x;
-            for j in 2..n {
-                let t_next = two_x * t_cur - t_prev;
-                pos[0] += cx[j] * t_next;
-                pos[1] += cy[j] * t_next;
-                pos[2] += cz[j] * t_next;
-                (t_prev, t_cur) = (t_cur, t_next);
-            }
-            Vec3::from(pos)
-        })
+        [Body::Sun, Body::EarthMoonBarycenter, Body::Moon]
+            .map(|b| self.eval_record::<false>(i, b, t).0)
     }
 
-    /// Subinterval index of a record offset `tau` (s, ≥ 0) and the Chebyshev argument in it.
+    /// The Chebyshev segment of a body at `t` in record `i`: the X, Y and Z coefficients of its
+    /// subinterval, the argument x ∈ [−1, 1] there and the subinterval length (s).
     #[inline]
-    fn subinterval(&self, lay: &BodyLayout, tau: f64) -> (usize, f64) {
+    fn segment(&self, i: usize, lay: &BodyLayout, t: f64) -> ([&[f64]; 3], f64, f64) {
+        let rec_start = self.start_s + i as f64 * self.record_s; // exact
+                                                                 // Both on the same binade grid: exact, |tau| < 2^22 s.
+        let tau = t - rec_start;
         // Exact (a multiple of 43 200 s). Truncation is the floor below: tau ≥ 0, and a
         // negative rounding residue saturates to 0.
         let sub_s = self.record_s / lay.n_sub as f64;
         let k = ((tau / sub_s) as usize).min(lay.n_sub - 1);
-        (k, 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0)
-    }
-
-    /// Position (km) and velocity (km/day) of `body` at `t` from record `i` (callers that need
-    /// positions only use [`Self::positions_in_record`]).
-    #[inline]
-    fn eval_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
-        let lay = self.bodies[body as usize];
-        let rec_start = self.start_s + i as f64 * self.record_s; // exact
-        let sub_s = self.record_s / lay.n_sub as f64;
-        let tau = t - rec_start; // exact: both on the same binade grid, |tau| < 2^22 s
-        let (k, x) = self.subinterval(&lay, tau);
+        let x = 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0;
         let n = lay.n_coef;
         let base = i * self.record_len + lay.offset + k * 3 * n;
         let c = &self.coeffs[base..base + 3 * n];
-
-        // One pass over the degrees: T_j(x) and T_j'(x) by their recurrences, accumulated for
-        // the three axes at once (no arrays, no allocation).
         let (cx, rest) = c.split_at(n);
         let (cy, cz) = rest.split_at(n);
+        ([cx, cy, cz], x, sub_s)
+    }
+
+    /// Position (km) and, when `VEL`, velocity (km/day; zero otherwise) of `body` at `t` from
+    /// record `i`. The derivative recurrences cost as much as the position's, so callers that
+    /// need positions only skip them.
+    #[inline]
+    fn eval_record<const VEL: bool>(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
+        let ([cx, cy, cz], x, sub_s) = self.segment(i, &self.bodies[body as usize], t);
+        let n = cx.len();
+        // One pass over the degrees: T_j(x) and T_j'(x) by their recurrences, accumulated for
+        // the three axes at once (no arrays, no allocation).
         let mut pos = [cx[0] + cx[1] * x, cy[0] + cy[1] * x, cz[0] + cz[1] * x];
         let mut vel = [cx[1], cy[1], cz[1]];
         let (mut t_prev, mut t_cur) = (1.0, x);
@@ -561,12 +543,17 @@ impl Ephemeris {
             pos[0] += cx[j] * t_next;
             pos[1] += cy[j] * t_next;
             pos[2] += cz[j] * t_next;
-            let d_next = two_x * d_cur + 2.0 * t_cur - d_prev;
-            vel[0] += cx[j] * d_next;
-            vel[1] += cy[j] * d_next;
-            vel[2] += cz[j] * d_next;
-            (d_prev, d_cur) = (d_cur, d_next);
+            if VEL {
+                let d_next = two_x * d_cur + 2.0 * t_cur - d_prev;
+                vel[0] += cx[j] * d_next;
+                vel[1] += cy[j] * d_next;
+                vel[2] += cz[j] * d_next;
+                (d_prev, d_cur) = (d_cur, d_next);
+            }
             (t_prev, t_cur) = (t_cur, t_next);
+        }
+        if !VEL {
+            return (Vec3::from(pos), Vec3::zeros());
         }
         let dxdt_per_day = 2.0 * SECONDS_PER_DAY / sub_s;
         (Vec3::from(pos), Vec3::from(vel) * dxdt_per_day)

@@ -825,7 +825,7 @@ fn air_state(
     let g = fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000));
     let wind = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(r_j2000);
     let utc = time.utc_j2000_s(t);
-    match atm.evaluate_memo(met_day, utc, g.lat_rad, g.lon_rad, g.alt_m) {
+    match atm.evaluate(met_day, utc, g.lat_rad, g.lon_rad, g.alt_m) {
         Ok(a) => Ok(AirState {
             density_kg_m3: a.density,
             temperature_k: a.temperature.unwrap_or(0.0),

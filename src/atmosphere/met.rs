@@ -204,7 +204,7 @@ pub struct SolarAngles {
 }
 
 /// The quantities of [`solar_angles`] that change only from one UTC day to the next, kept
-/// between calls by a caller that evaluates MET repeatedly ([`MetModel::evaluate_memo`]): a
+/// between calls by a caller that evaluates MET repeatedly ([`solar_angles_memo`]): a
 /// step-by-step run recomputes them once a day instead of once a step, with the same values.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct MetDayMemo(Option<DayTerms>);
@@ -243,28 +243,14 @@ impl MetModel {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<MetState, AtmosphereError> {
-        self.evaluate_memo(
-            &mut MetDayMemo::default(),
-            utc_j2000_s,
-            latitude_rad,
-            longitude_rad,
-            altitude_m,
-        )
+        check_altitude(altitude_m)?;
+        let sun = solar_angles(utc_j2000_s, self.solar_position);
+        self.evaluate_with_sun(&sun, latitude_rad, longitude_rad, altitude_m)
     }
 
-    /// [`MetModel::evaluate`] keeping the date's solar terms in `memo` between calls (same
-    /// values, less work for a caller stepping through time).
-    pub fn evaluate_memo(
-        &self,
-        memo: &mut MetDayMemo,
-        utc_j2000_s: f64,
-        latitude_rad: f64,
-        longitude_rad: f64,
-        altitude_m: f64,
-    ) -> Result<MetState, AtmosphereError> {
-        check_altitude(altitude_m)?;
-        let sun = solar_angles_memo(utc_j2000_s, self.solar_position, memo);
-        self.evaluate_with_sun(&sun, latitude_rad, longitude_rad, altitude_m)
+    /// The solar-position routine this model uses.
+    pub fn solar_position(&self) -> SolarPositionModel {
+        self.solar_position
     }
 
     /// [`MetModel::evaluate`] at WGS-84 geodetic coordinates.

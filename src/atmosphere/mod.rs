@@ -80,25 +80,8 @@ impl Atmosphere {
     }
 
     /// Evaluate at UTC `utc_j2000_s` and geodetic latitude/longitude (rad) and altitude (m).
+    /// `memo` keeps MET's date terms between calls (a fresh one for a single evaluation).
     pub fn evaluate(
-        &self,
-        utc_j2000_s: f64,
-        latitude_rad: f64,
-        longitude_rad: f64,
-        altitude_m: f64,
-    ) -> Result<AtmosphereSample, AtmosphereError> {
-        let mut memo = MetDayMemo::default();
-        self.evaluate_memo(
-            &mut memo,
-            utc_j2000_s,
-            latitude_rad,
-            longitude_rad,
-            altitude_m,
-        )
-    }
-
-    /// [`Atmosphere::evaluate`] keeping MET's date terms in `memo` between calls.
-    pub fn evaluate_memo(
         &self,
         memo: &mut MetDayMemo,
         utc_j2000_s: f64,
@@ -108,13 +91,9 @@ impl Atmosphere {
     ) -> Result<AtmosphereSample, AtmosphereError> {
         match *self {
             Atmosphere::Met { f107, f107_avg, ap } => {
-                let s = MetModel::new(f107, f107_avg, ap).evaluate_memo(
-                    memo,
-                    utc_j2000_s,
-                    latitude_rad,
-                    longitude_rad,
-                    altitude_m,
-                )?;
+                let met = MetModel::new(f107, f107_avg, ap);
+                let sun = met::solar_angles_memo(utc_j2000_s, met.solar_position(), memo);
+                let s = met.evaluate_with_sun(&sun, latitude_rad, longitude_rad, altitude_m)?;
                 Ok(AtmosphereSample {
                     density: s.density,
                     temperature: Some(s.temperature),
@@ -135,8 +114,15 @@ impl Atmosphere {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<f64, AtmosphereError> {
-        self.evaluate(utc_j2000_s, latitude_rad, longitude_rad, altitude_m)
-            .map(|s| s.density)
+        let mut memo = MetDayMemo::default();
+        self.evaluate(
+            &mut memo,
+            utc_j2000_s,
+            latitude_rad,
+            longitude_rad,
+            altitude_m,
+        )
+        .map(|s| s.density)
     }
 }
 
@@ -171,7 +157,9 @@ mod tests {
             }
         );
         let c = Atmosphere::nesc_constant();
-        let s = c.evaluate(2.5e8, 0.3, -1.0, 400e3).unwrap();
+        let s = c
+            .evaluate(&mut MetDayMemo::default(), 2.5e8, 0.3, -1.0, 400e3)
+            .unwrap();
         assert_eq!(
             s,
             AtmosphereSample {
@@ -199,9 +187,10 @@ mod tests {
         assert!(lo < mid && mid < hi, "{lo:e} {mid:e} {hi:e}");
         assert!((1e-13..1e-11).contains(&mid));
         let mean = Atmosphere::met_level(SolarActivityLevel::Mean);
-        let s = mean.evaluate(t, 0.5, 1.0, 400e3).unwrap();
+        let mut memo = MetDayMemo::default();
+        let s = mean.evaluate(&mut memo, t, 0.5, 1.0, 400e3).unwrap();
         assert!(s.temperature.unwrap() > 500.0);
-        let e = mean.evaluate(t, 0.5, 1.0, 80e3).unwrap_err();
+        let e = mean.evaluate(&mut memo, t, 0.5, 1.0, 80e3).unwrap_err();
         assert!(matches!(e, AtmosphereError::AltitudeOutOfRange { .. }));
         assert!(e.to_string().contains("80000"));
     }
