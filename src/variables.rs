@@ -646,4 +646,21 @@ mod tests {
         assert_eq!(sc.vehicle.inertia_kg_m2[1][0], -1.0);
         assert!(sc.loads.is_empty());
     }
+
+    #[test]
+    fn gradient_degree_parameters_reach_the_scenario_and_are_validated() {
+        let set = |deg: i32, ord: i32| {
+            let o = BTreeMap::from([(42, Value::Integer(deg)), (43, Value::Integer(ord))]);
+            apply_overrides(scenario::case("FULL").unwrap(), &o, true)
+        };
+        let sc = set(8, 8).unwrap();
+        assert_eq!(
+            (sc.gravity.gradient_degree, sc.gravity.gradient_order),
+            (8, 8)
+        );
+        let err = set(-1, 0).unwrap_err();
+        assert!(err.contains("gravityGradientDegree must be >= 0"), "{err}");
+        let err = set(9, 2).unwrap_err();
+        assert!(err.contains("exceed the field's degree/order 8×8"), "{err}");
+    }
 }
