@@ -1112,25 +1112,33 @@ mod tests {
     }
 
     #[test]
-    fn evaluation_cost() {
-        let met = MetModel::new(128.8, 128.8, 15.7);
-        let n = 200_000;
-        let start = std::time::Instant::now();
-        let mut acc = 0.0;
-        for i in 0..n {
-            let z = 200e3 + (i % 1000) as f64 * 600.0;
-            acc += met
-                .evaluate(2.5e8 + i as f64 * 0.03125, 0.5, 1.0, z)
-                .unwrap()
-                .density;
+    fn date_memo_gives_the_values_computed_afresh() {
+        // A memo carried across steps of 7 s through several midnights and a new year (the
+        // 2007→2008 boundary), both solar routines: every value equals a fresh evaluation.
+        let start = CalendarDate {
+            year: 2007,
+            month: 12,
+            day: 30,
+            hour: 22,
+            minute: 0,
+            second: 0.0,
         }
-        let per_call = start.elapsed().as_secs_f64() / n as f64;
-        println!(
-            "MET evaluation: {:.2} µs per call ({acc:e})",
-            per_call * 1e6
-        );
-        // Generous bound (shared, possibly loaded machine); the measured cost is printed.
-        assert!(per_call < 50e-6);
+        .seconds_since_j2000();
+        for model in [SolarPositionModel::Reference, SolarPositionModel::MetV2] {
+            let mut memo = MetDayMemo::default();
+            let mut days = std::collections::BTreeSet::new();
+            for k in 0..40_000 {
+                let t = start + 7.0 * k as f64;
+                let kept = solar_angles_memo(t, model, &mut memo);
+                assert_eq!(kept, solar_angles(t, model), "{model:?} t = {t}");
+                days.insert(kept.day_of_year as i64);
+            }
+            assert_eq!(
+                days.into_iter().collect::<Vec<_>>(),
+                [1, 2, 3, 364, 365],
+                "{model:?}"
+            );
+        }
     }
 
     #[test]
