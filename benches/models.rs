@@ -11,7 +11,7 @@ use sixdof::atmosphere::met::{
     solar_angles, solar_angles_memo, MetDayMemo, MetModel, SolarPositionModel,
 };
 use sixdof::atmosphere::Atmosphere;
-use sixdof::drag::{drag_acceleration, EARTH_ROTATION_RATE};
+use sixdof::drag::{drag_acceleration, reference_wind_j2000};
 use sixdof::dynamics::{
     point_mass_gravity, state_derivative, BodyState, Loads, MassProperties, StateVec,
 };
@@ -225,7 +225,7 @@ fn atmosphere(c: &mut Criterion, f: &Fixture) {
     g.bench_function("step-start air state (geodetic + MET + wind)", |b| {
         b.iter(|| {
             let gg = fixed_to_geodetic(&(black_box(&f.t_fixed) * black_box(&r)));
-            let wind = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(&r);
+            let wind = reference_wind_j2000(&r);
             let a = atm.evaluate(&mut day, utc, gg.lat_rad, gg.lon_rad, gg.alt_m);
             (a, wind)
         })
@@ -234,8 +234,7 @@ fn atmosphere(c: &mut Criterion, f: &Fixture) {
 }
 
 fn drag(c: &mut Criterion, f: &Fixture) {
-    let v_rel =
-        f.state.v_j2000_m_s - Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(&f.state.r_j2000_m);
+    let v_rel = f.state.v_j2000_m_s - reference_wind_j2000(&f.state.r_j2000_m);
     let k = f.cda_over_m;
     c.bench_function("drag acceleration (held density and wind)", |b| {
         b.iter(|| drag_acceleration(black_box(3.0e-12), black_box(&v_rel), k, 1.0, 1.0))

@@ -48,6 +48,12 @@ pub fn atmosphere_wind(omega: &Vec3, r: &Vec3) -> Vec3 {
     omega.cross(r)
 }
 
+/// The reference's wind (JEOD `WindVelocity`): the atmosphere co-rotating about the J2000 Z
+/// axis at [`EARTH_ROTATION_RATE`], `ω ẑ_J2000 × r`, J2000, m/s.
+pub fn reference_wind_j2000(r_j2000_m: &Vec3) -> Vec3 {
+    atmosphere_wind(&Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE), r_j2000_m)
+}
+
 /// Velocity relative to the co-rotating atmosphere: `v − ω × r`.
 pub fn relative_velocity(r: &Vec3, v: &Vec3, omega: &Vec3) -> Vec3 {
     v - omega.cross(r)

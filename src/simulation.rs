@@ -8,7 +8,7 @@
 
 use crate::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
 use crate::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
-use crate::drag::{drag_acceleration, EARTH_ROTATION_RATE};
+use crate::drag::{drag_acceleration, reference_wind_j2000};
 use crate::dynamics::{
     inertia_matrix, point_mass_gravity, semi_major_axis, state_derivative, BodyState, Loads,
     MassProperties, StateVec, STATE_LEN,
@@ -79,8 +79,6 @@ pub struct StepContext {
     pub force_body_n: Vec3,
     pub torque_body_nm: Vec3,
     pub force_j2000_n: Vec3,
-    /// Precession–nutation of the step (reference scheduling) and its memo.
-    pub pn: PnCache,
     /// Atmosphere at the step-start position (reference scheduling): density, temperature and
     /// the co-rotating wind, J2000.
     pub air: Option<AirState>,
@@ -152,6 +150,10 @@ enum GradientSource {
 /// Mutable evaluation scratch (the harmonics evaluator keeps fixed work arrays).
 #[derive(Debug, Clone)]
 struct Scratch {
+    /// Precession–nutation memo: refreshed at step starts (reference scheduling), valid for
+    /// every derivative call of the step; it survives across steps, so the nutation series
+    /// runs once per refresh interval.
+    pn: PnCache,
     harmonics: Option<SphericalHarmonicGravity>,
     /// The field truncated to the gradient degree and order ([`GradientSource::Truncated`]).
     gradient_harmonics: Option<SphericalHarmonicGravity>,
@@ -195,7 +197,6 @@ pub struct Simulation {
     step_index: u64,
     h: f64,
     adaptive: Option<(BulirschStoer, f64)>,
-    pn_memo: PnCache,
     warnings: Vec<String>,
     warned: Vec<WarningKind>,
     pub inputs: ExternalInputs,
@@ -361,6 +362,7 @@ impl Simulation {
             scenario: sc,
             models,
             scratch: Scratch {
+                pn: PnCache::default(),
                 harmonics,
                 gradient_harmonics,
                 time_memo: [None; 2],
@@ -371,7 +373,6 @@ impl Simulation {
             t: 0.0,
             step_index: 0,
             adaptive,
-            pn_memo: PnCache::default(),
             warnings: Vec::new(),
             warned: Vec::new(),
             inputs: ExternalInputs::default(),
@@ -421,14 +422,14 @@ impl Simulation {
     /// (on at the first step at or after start, off from the first step at or after end) plus
     /// the external inputs, precession–nutation, and the step-start atmosphere.
     pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
-        let mut memo = std::mem::take(&mut self.pn_memo);
+        let mut pn = std::mem::take(&mut self.scratch.pn);
         let mut day = self.scratch.met_day;
         let earth = self
             .scratch
             .earth_at(t, self.models.earth.pn_epoch_t_sim(t));
-        let res = self.context_with(t, &mut memo, &mut day, earth);
+        let res = self.context_with(t, &mut pn, &mut day, earth);
         self.scratch.met_day = day;
-        self.pn_memo = memo;
+        self.scratch.pn = pn;
         let (ctx, warning) = res?;
         if let Some(AirError::AboveModel {
             t,
@@ -465,7 +466,6 @@ impl Simulation {
         // sidereal rotation is left to the derivative calls unless the step-start atmosphere
         // needs it.
         self.models.earth.refresh_pn(t, pn_memo);
-        ctx.pn = pn_memo.clone();
         let mut warning = None;
         // Continuous scheduling re-evaluates the atmosphere at every derivative call; the
         // step-start evaluation still checks its range, so a violation is reported or fails here.
@@ -535,7 +535,7 @@ impl Simulation {
         scratch: &mut Scratch,
         t: f64,
         y: &StateVec,
-        ctx: &mut StepContext,
+        ctx: &StepContext,
     ) -> StateVec {
         let st = BodyState::from_vec(y);
         let ev = models.evaluate(t, &st, ctx, scratch, false);
@@ -560,11 +560,11 @@ impl Simulation {
     /// the step's end (RK4 callers may snap it to the grid afterwards).
     fn integrate_step(&mut self, kind: StepKind) -> Result<(), SimError> {
         let t0 = self.t;
-        let mut ctx = self.step_context(t0)?;
+        let ctx = self.step_context(t0)?;
         let y = self.state.to_vec();
         let models = &self.models;
         let scratch = &mut self.scratch;
-        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &mut ctx);
+        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &ctx);
         let (t1, mut y1) = match (kind, self.adaptive.take()) {
             (StepKind::Adaptive { t_limit }, Some((mut bs, h_try))) => {
                 let (t1, y1, h_next) = bs.step(&mut f, t0, &y, h_try, t_limit);
@@ -723,15 +723,12 @@ impl Simulation {
     /// step from it, so the accelerations are the derivative at this state).
     pub fn outputs(&self) -> Outputs {
         let st = &self.state;
-        let mut memo = self.pn_memo.clone();
         let mut scratch = self.scratch.clone();
-        let mut ctx = match self.context_with(self.t, &mut memo, &mut scratch.met_day, None) {
+        let ctx = match self.context_with(self.t, &mut scratch.pn, &mut scratch.met_day, None) {
             Ok((c, _)) => c,
             Err(_) => self.loads_context(self.t),
         };
-        let ev = self
-            .models
-            .evaluate(self.t, st, &mut ctx, &mut scratch, true);
+        let ev = self.models.evaluate(self.t, st, &ctx, &mut scratch, true);
         let r = st.r_j2000_m;
         let v = st.v_j2000_m_s;
         let t_body = st.t_j2000_to_body();
@@ -823,7 +820,7 @@ fn air_state(
     met_day: &mut MetDayMemo,
 ) -> Result<AirState, AirError> {
     let g = fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000));
-    let wind = Vec3::new(0.0, 0.0, EARTH_ROTATION_RATE).cross(r_j2000);
+    let wind = reference_wind_j2000(r_j2000);
     let utc = time.utc_j2000_s(t);
     match atm.evaluate(met_day, utc, g.lat_rad, g.lon_rad, g.alt_m) {
         Ok(a) => Ok(AirState {
@@ -853,7 +850,7 @@ impl Models {
         &self,
         t: f64,
         state: &BodyState,
-        ctx: &mut StepContext,
+        ctx: &StepContext,
         scratch: &mut Scratch,
         for_output: bool,
     ) -> Evaluation {
@@ -877,7 +874,7 @@ impl Models {
                     t,
                     pn_epoch,
                     earth: need_earth
-                        .then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut ctx.pn)),
+                        .then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut scratch.pn)),
                     // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
                     sun_moon: self.ephemeris.as_ref().map(|eph| {
                         eph.geocentric_sun_moon_positions_j2000(self.time.tdb_j2000_s(t))
@@ -1037,10 +1034,10 @@ mod tests {
         let mut sc = crate::scenario::case("FULL").unwrap();
         (sc.gravity.gradient_degree, sc.gravity.gradient_order) = gradient;
         let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
-        let mut ctx = sim.step_context(0.0).unwrap();
+        let ctx = sim.step_context(0.0).unwrap();
         let st = sim.state;
         sim.models
-            .evaluate(0.0, &st, &mut ctx, &mut sim.scratch, false)
+            .evaluate(0.0, &st, &ctx, &mut sim.scratch, false)
             .loads
             .torque_body
     }
