@@ -302,12 +302,9 @@ pub fn gmst_rad(ut1_j2000_s: f64) -> f64 {
 }
 
 /// Sidereal rotation: GAST = GMST(UT1) + equation of the equinoxes of `pn`, and the matrix
-/// true of date → Earth-fixed (pseudo-Earth-fixed when polar motion is on).
-///
-/// `tt_j2000_s` is part of the interface for formulations that split the GMST argument between
-/// TT and UT1; the reference's IAU-1982 form uses UT1 only, so it is not used.
-pub fn earth_rotation(pn: &PrecessionNutation, ut1_j2000_s: f64, tt_j2000_s: f64) -> (f64, Mat3) {
-    let _ = tt_j2000_s;
+/// true of date → Earth-fixed (pseudo-Earth-fixed when polar motion is on). The reference's
+/// IAU-1982 GMST is a function of UT1 alone (no TT part).
+pub fn earth_rotation(pn: &PrecessionNutation, ut1_j2000_s: f64) -> (f64, Mat3) {
     let g = gmst_rad(ut1_j2000_s) + pn.eq_equinox_rad;
     let gast = if g < 0.0 {
         g + TAU
@@ -337,7 +334,7 @@ impl PolarMotion {
 /// Full J2000 → Earth-fixed matrix at one instant, without polar motion (the reference's setting).
 pub fn t_j2000_to_fixed(tt_j2000_s: f64, ut1_j2000_s: f64) -> Mat3 {
     let pn = precession_nutation(tt_j2000_s);
-    let (_, t_tod_to_fixed) = earth_rotation(&pn, ut1_j2000_s, tt_j2000_s);
+    let (_, t_tod_to_fixed) = earth_rotation(&pn, ut1_j2000_s);
     t_tod_to_fixed * pn.t_j2000_to_tod()
 }
 
@@ -450,19 +447,10 @@ impl EarthOrientation {
         self.evaluate_in_step(t_sim, t_sim, cache)
     }
 
-    /// As [`Self::evaluate`] for a derivative call at `t_sim` inside the integration step that
-    /// starts at `t_sim_step_start`. The reference refreshes precession/nutation as a scheduled
-    /// job at step starts, so its last RK stage of the step *ending* on a 60-s boundary still
-    /// uses the previous state; passing the step start reproduces that exactly. (The difference
-    /// is ≤ ~1e-10 rad for one stage.) In Continuous mode the step start is ignored.
     /// Brings `cache` to the precession–nutation of a step starting at `t_sim_step_start`
     /// (the reference's scheduled refresh) without computing the sidereal rotation.
     pub fn refresh_pn(&self, t_sim_step_start: f64, cache: &mut PnCache) {
-        let pn_t_sim = match self.mode {
-            RnpMode::Continuous => t_sim_step_start,
-            RnpMode::ReferenceCompatible { .. } => self.pn_epoch_t_sim(t_sim_step_start),
-        };
-        Self::refresh(self, pn_t_sim, cache);
+        Self::refresh(self, self.pn_epoch_t_sim(t_sim_step_start), cache);
     }
 
     fn refresh<'c>(&self, pn_t_sim: f64, cache: &'c mut PnCache) -> &'c PnEntry {
@@ -479,6 +467,11 @@ impl EarthOrientation {
         cache.entry.as_ref().expect("cache filled above")
     }
 
+    /// As [`Self::evaluate`] for a derivative call at `t_sim` inside the integration step that
+    /// starts at `t_sim_step_start`. The reference refreshes precession/nutation as a scheduled
+    /// job at step starts, so its last RK stage of the step *ending* on a 60-s boundary still
+    /// uses the previous state; passing the step start reproduces that exactly. (The difference
+    /// is ≤ ~1e-10 rad for one stage.) In Continuous mode the step start is ignored.
     pub fn evaluate_in_step(
         &self,
         t_sim: f64,
@@ -490,11 +483,7 @@ impl EarthOrientation {
             RnpMode::ReferenceCompatible { .. } => self.pn_epoch_t_sim(t_sim_step_start),
         };
         let entry = Self::refresh(self, pn_t_sim, cache);
-        let (gast_rad, t_tod_to_pef) = earth_rotation(
-            &entry.pn,
-            self.time.ut1_j2000_s(t_sim),
-            self.time.tt_j2000_s(t_sim),
-        );
+        let (gast_rad, t_tod_to_pef) = earth_rotation(&entry.pn, self.time.ut1_j2000_s(t_sim));
         let t_j2000_to_pef = t_tod_to_pef * entry.t_j2000_to_tod;
         let t_j2000_to_fixed = match &self.polar_motion {
             Some(pm) => pm.t_pef_to_fixed() * t_j2000_to_pef,
@@ -602,7 +591,7 @@ mod tests {
             let tt = tm.tt_j2000_s(t_sim);
             let ut1 = tm.ut1_j2000_s(t_sim);
             let pn = precession_nutation(tt);
-            let (gast, t_tod_to_fixed) = earth_rotation(&pn, ut1, tt);
+            let (gast, t_tod_to_fixed) = earth_rotation(&pn, ut1);
             let full = t_tod_to_fixed * pn.t_mod_to_tod * pn.t_j2000_to_mod;
 
             m.put(
