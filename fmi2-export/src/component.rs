@@ -73,6 +73,9 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn set_real(&mut self, vr: u32, x: f64);
     fn get_boolean(&self, vr: u32) -> bool;
     fn set_boolean(&mut self, vr: u32, x: bool);
+    /// Called once after an `fmi2SetReal`/`fmi2SetBoolean` call has written all its values:
+    /// where a model derives outputs from its inputs, it does so here, from the complete set.
+    fn inputs_changed(&mut self) {}
     /// Checks the parameters at the end of initialization (the error names the parameter).
     fn check_parameters(&self) -> Result<(), String>;
     /// Advances from `t` by `h` with the inputs held.
@@ -390,6 +393,9 @@ impl<M: Model> Fmi2Instance for Component<M> {
         for (vr, x) in vrs.iter().zip(vals) {
             self.model.set_real(*vr, *x);
         }
+        if !vrs.is_empty() {
+            self.model.inputs_changed();
+        }
         Ok(Status::Ok)
     }
 
@@ -405,6 +411,9 @@ impl<M: Model> Fmi2Instance for Component<M> {
         }
         for (vr, x) in vrs.iter().zip(vals) {
             self.model.set_boolean(*vr, *x);
+        }
+        if !vrs.is_empty() {
+            self.model.inputs_changed();
         }
         Ok(Status::Ok)
     }

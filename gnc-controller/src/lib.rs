@@ -310,9 +310,6 @@ impl Model for Controller {
             }
             _ => unreachable!("settable real vr {vr} checked by the component"),
         }
-        if self.inputs_define_lvlh() {
-            self.update();
-        }
     }
     fn get_boolean(&self, vr: u32) -> bool {
         match vr {
@@ -328,6 +325,10 @@ impl Model for Controller {
             VR_FEED_FORWARD => self.gains.feed_forward = x,
             _ => unreachable!("settable boolean vr {vr} checked by the component"),
         }
+    }
+    /// The command follows the inputs (and gains) once they define an LVLH frame, computed from
+    /// the complete set a master wrote in one call.
+    fn inputs_changed(&mut self) {
         if self.inputs_define_lvlh() {
             self.update();
         }
