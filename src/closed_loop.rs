@@ -234,12 +234,12 @@ pub fn run_closed_loop(
         match value {
             ParamValue::Real(x) => check(
                 controller.set_real(&[vr], &[*x]),
-                &format!("controller fmi2SetReal({name})"),
+                format_args!("controller fmi2SetReal({name})"),
                 &cname,
             )?,
             ParamValue::Boolean(b) => check(
                 controller.set_boolean(&[vr], &[i32::from(*b)]),
-                &format!("controller fmi2SetBoolean({name})"),
+                format_args!("controller fmi2SetBoolean({name})"),
                 &cname,
             )?,
         };
@@ -271,7 +271,7 @@ pub fn run_closed_loop(
         if !last {
             check(
                 controller.do_step(t, t_next - t, true),
-                &format!("controller fmi2DoStep(t = {t} s)"),
+                format_args!("controller fmi2DoStep(t = {t} s)"),
                 &cname,
             )?;
         }
@@ -302,7 +302,7 @@ pub fn run_closed_loop(
             )?;
             check(
                 dynamics.do_step(t, t_next - t, true),
-                &format!("dynamics fmi2DoStep(t = {t} s)"),
+                format_args!("dynamics fmi2DoStep(t = {t} s)"),
                 &dname,
             )?;
         }

@@ -15,7 +15,7 @@
 
 use crate::outputs::{Outputs, COLUMNS};
 use crate::scenario::{self, LoadFrame, LoadKind, Scenario};
-use anyhow::{anyhow, bail, Context, Result};
+use anyhow::{anyhow, bail, Result};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiImport;
@@ -38,11 +38,7 @@ impl ScenarioSource {
     pub fn load(&self) -> Result<Scenario> {
         match self {
             ScenarioSource::Case(id) => Ok(scenario::case(id)?),
-            ScenarioSource::File(p) => {
-                let text = std::fs::read_to_string(p)
-                    .with_context(|| format!("cannot read scenario file {}", p.display()))?;
-                Ok(Scenario::from_toml(&text, &p.display().to_string())?)
-            }
+            ScenarioSource::File(p) => Ok(Scenario::from_file(p)?),
         }
     }
 }
@@ -195,10 +191,11 @@ fn messages_suffix(name: &str) -> String {
     }
 }
 
-/// Turns an FMI call result into an error carrying the FMU's log messages.
+/// Turns an FMI call result into an error carrying the FMU's log messages. `what` is only
+/// formatted on failure (per-step callers pass `format_args!`, which allocates nothing).
 pub fn check<T: std::fmt::Debug>(
     r: std::result::Result<T, fmi::fmi2::Fmi2Error>,
-    what: &str,
+    what: impl std::fmt::Display,
     name: &str,
 ) -> Result<T> {
     r.map_err(|e| anyhow!("{what} returned {e}{}", messages_suffix(name)))
@@ -444,7 +441,7 @@ pub fn run_case_through_fmu(
         if let Some((t_next, _)) = points.get(i + 1) {
             check(
                 inst.do_step(*t, t_next - t, true),
-                &format!("fmi2DoStep(t = {t} s)"),
+                format_args!("fmi2DoStep(t = {t} s)"),
                 &name,
             )?;
         }

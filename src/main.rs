@@ -104,9 +104,7 @@ fn load_scenario(case: &Option<String>, file: &Option<PathBuf>) -> Result<Scenar
         return Ok(scenario::case(id)?);
     }
     let path = file.as_ref().expect("clap requires --case or --scenario");
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read scenario file {}", path.display()))?;
-    Ok(Scenario::from_toml(&text, &path.display().to_string())?)
+    Ok(Scenario::from_file(path)?)
 }
 
 fn progress_bar(total: f64, quiet: bool) -> ProgressBar {

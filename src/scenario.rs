@@ -427,9 +427,21 @@ pub enum ScenarioError {
     },
     #[error("scenario '{scenario}': {message}")]
     Invalid { scenario: String, message: String },
+    #[error("cannot read scenario file '{path}': {message}")]
+    Read { path: String, message: String },
 }
 
 impl Scenario {
+    /// Read and parse a scenario file.
+    pub fn from_file(path: &std::path::Path) -> Result<Self, ScenarioError> {
+        let name = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+            path: name.clone(),
+            message: e.to_string(),
+        })?;
+        Self::from_toml(&text, &name)
+    }
+
     /// Parse TOML; errors carry the line and column of the problem.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
         let sc: Scenario = toml::from_str(text).map_err(|e| {

@@ -55,9 +55,7 @@ impl Params {
 }
 
 fn load_scenario_file(path: &str) -> Result<Scenario, String> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| format!("cannot read scenario file '{path}': {e}"))?;
-    Scenario::from_toml(&text, path).map_err(|e| e.to_string())
+    Scenario::from_file(std::path::Path::new(path)).map_err(|e| e.to_string())
 }
 
 /// The serialisable part of an FMU state.
