@@ -75,11 +75,6 @@ impl BodyState {
         self.q_j2000_to_body.to_transform()
     }
 
-    /// Position of the structural-frame origin in J2000: r_cm − Tᵀ·cm_structural.
-    pub fn structure_origin_j2000_m(&self, mp: &MassProperties) -> Vec3 {
-        self.r_j2000_m - self.t_j2000_to_body().transpose() * mp.cm_structural_m
-    }
-
     pub fn is_finite(&self) -> bool {
         self.to_vec().iter().all(|x| x.is_finite())
     }

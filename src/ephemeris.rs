@@ -53,7 +53,7 @@
 //! `tests/data/ephemeris_jplephem_de405.csv`, `scripts/check_ephemeris_jplephem.py`).
 //! [`Ephemeris::geocentric_sun_moon_j2000`] takes ≈ 0.3 µs and does not allocate.
 
-use crate::math::{floor_f64, Vec3};
+use crate::math::Vec3;
 use crate::time::{JD_J2000, SECONDS_PER_DAY};
 use std::path::Path;
 
@@ -480,7 +480,8 @@ impl Ephemeris {
         if !(t >= self.start_s && t <= self.end_s) {
             return Err(self.outside(t));
         }
-        let i = floor_f64((t - self.start_s) / self.record_s) as usize;
+        // t ≥ start here, so truncation is the floor.
+        let i = ((t - self.start_s) / self.record_s) as usize;
         Ok(i.min(self.n_records - 1))
     }
 
@@ -871,7 +872,7 @@ mod tests {
 
     #[test]
     fn positions_only_path_equals_the_full_evaluation() {
-        // The interleaved positions-only evaluation must give the per-body evaluation's values
+        // The positions-only evaluation must give the per-body evaluation's values
         // exactly, in every subinterval (Moon: 8 per record) and at their edges.
         let e = de405();
         let (s, _) = e.window_tdb_j2000_s();

@@ -49,6 +49,18 @@ pub fn rem_euclid_near(x: f64, m: f64) -> f64 {
     }
 }
 
+/// An angle wrapped to (−π, π].
+#[inline]
+pub fn wrap_pi(a: f64) -> f64 {
+    let w = rem_euclid_near(a + std::f64::consts::PI, std::f64::consts::TAU) - std::f64::consts::PI;
+    // rem_euclid ≥ 0, so only −π itself needs moving (−π + 2π is π exactly).
+    if w <= -std::f64::consts::PI {
+        w + std::f64::consts::TAU
+    } else {
+        w
+    }
+}
+
 /// Cross-product matrix: `skew(a) * b == a × b`.
 pub fn skew(a: &Vec3) -> Mat3 {
     Mat3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)

@@ -228,11 +228,6 @@ pub static COLUMNS: &[Column] = &[
     ),
 ];
 
-/// Index of a column by name.
-pub fn column_index(name: &str) -> Option<usize> {
-    COLUMNS.iter().position(|c| c.name == name)
-}
-
 /// Writes rows as CSV with the column table's header. Values use Rust's shortest round-trip
 /// formatting, so a CSV read back gives the same f64 bit for bit.
 pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> std::io::Result<()> {

@@ -144,10 +144,8 @@ pub mod jeod {
     pub const VEL: &str = "vehicle.dyn_body.composite_body.state.trans.velocity";
     pub const ANG_VEL: &str = "vehicle.dyn_body.composite_body.state.rot.ang_vel_this";
     pub const T_PARENT: &str = "vehicle.dyn_body.composite_body.state.rot.T_parent_this";
-    pub const STRUCT_POS: &str = "vehicle.dyn_body.structure.state.trans.position";
     pub const ACCEL: &str = "vehicle.dyn_body.derivs.trans_accel";
     pub const NON_GRAV: &str = "vehicle.dyn_body.derivs.non_grav_accel";
-    pub const ROT_ACCEL: &str = "vehicle.dyn_body.derivs.rot_accel";
     pub const T_PFIX: &str = "earth.planet.pfix.state.rot.T_parent_this";
 }
 

@@ -130,10 +130,6 @@ pub struct Variable {
 }
 
 impl Variable {
-    pub fn is_parameter(&self) -> bool {
-        self.causality == Causality::Parameter
-    }
-
     /// The declared start value (none for outputs).
     pub fn start(&self) -> Option<Value> {
         let sc = default_scenario();
@@ -458,10 +454,6 @@ pub fn by_vr(vr: u32, ty: VarType) -> Option<&'static Variable> {
 /// The variable of a value reference, any type.
 pub fn by_vr_any(vr: u32) -> Option<&'static Variable> {
     variables().iter().find(|v| v.vr == vr)
-}
-
-pub fn by_name(name: &str) -> Option<&'static Variable> {
-    variables().iter().find(|v| v.name == name)
 }
 
 /// Applies parameter overrides (value references of scenario-value parameters, in value-reference

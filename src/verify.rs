@@ -950,7 +950,7 @@ fn rnp_checks(
             continue;
         };
         n += 1;
-        dg = dg.max(compare::wrap_angle(o.gast_rad - gast[i]).abs());
+        dg = dg.max(crate::math::wrap_pi(o.gast_rad - gast[i]).abs());
         let tf = rnp.mat3(i, jeod::T_PFIX)?;
         let theirs = tf * Vec3::from(o.r_j2000_m);
         let d = Vec3::from(o.r_fixed_m) - theirs;

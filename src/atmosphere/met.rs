@@ -38,7 +38,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 use super::AtmosphereError;
 use crate::geodetic::Geodetic;
-use crate::math::{floor_f64, rem_euclid_near};
+use crate::math::{floor_f64, wrap_pi};
 use crate::time::{JD_J2000, SECONDS_PER_DAY};
 
 /// Lowest altitude of the model, m.
@@ -243,14 +243,8 @@ impl MetModel {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<MetState, AtmosphereError> {
-        check_altitude(altitude_m)?;
         let sun = solar_angles(utc_j2000_s, self.solar_position);
         self.evaluate_with_sun(&sun, latitude_rad, longitude_rad, altitude_m)
-    }
-
-    /// The solar-position routine this model uses.
-    pub fn solar_position(&self) -> SolarPositionModel {
-        self.solar_position
     }
 
     /// [`MetModel::evaluate`] at WGS-84 geodetic coordinates.
@@ -330,16 +324,6 @@ fn check_altitude(altitude_m: f64) -> Result<(), AtmosphereError> {
         });
     }
     Ok(())
-}
-
-/// Wrap an angle to (−π, π].
-fn wrap_pi(a: f64) -> f64 {
-    let w = rem_euclid_near(a + PI, TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
-    }
 }
 
 /// Proleptic-Gregorian civil year of a day count since 1970-01-01 (Hinnant's algorithm), and

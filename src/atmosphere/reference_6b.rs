@@ -146,10 +146,9 @@ fn met_density_matches_reference_case_6b() {
     // * < 1e-7 each: the step-start state rebuilt as r − vΔt (5 mm), the reference's 7-digit
     //   Gauss nodes and weights, its 9-digit angle constants, the logged digits.
     // Hence |rel| ≤ 5e-7 at every row, and the acceleration is along −v_rel to round-off.
-    let offset = 0.0;
     for c in &rows {
         assert!(
-            (c.rel_step_start - offset).abs() <= 5e-7,
+            c.rel_step_start.abs() <= 5e-7,
             "t = {} s: MET density differs from the reference by {:.3e}",
             c.time,
             c.rel_step_start

@@ -13,8 +13,7 @@ use std::collections::BTreeMap;
 
 use fmi2_export::{kind_name, Fmi2Instance};
 pub use fmi2_export::{
-    CallResult, Failure, LogSink, Phase, Status, KIND_DO_STEP_STATUS, KIND_LAST_SUCCESSFUL_TIME,
-    KIND_PENDING_STATUS, KIND_TERMINATED,
+    CallResult, Failure, LogSink, Phase, Status, KIND_LAST_SUCCESSFUL_TIME, KIND_TERMINATED,
 };
 
 /// The parameter values set by the master (everything else keeps the scenario's value).

@@ -21,8 +21,6 @@
 
 pub mod instance;
 
-pub use fmi2_export::resource_uri_to_path;
-
 fmi2_export::export_fmi2!(instance::Instance);
 
 #[cfg(test)]
@@ -31,7 +29,6 @@ mod tests {
     use super::*;
     use crate::simulation::DataDir;
     use fmi_sys::fmi2::fmi2Component;
-    use std::path::PathBuf;
     use std::sync::{Arc, Mutex};
 
     #[test]
@@ -59,14 +56,5 @@ mod tests {
         );
         assert_eq!(unsafe { (*inst).phase }, Phase::Error);
         unsafe { fmi2FreeInstance(inst as fmi2Component) };
-    }
-
-    #[test]
-    fn resource_uris() {
-        assert_eq!(
-            resource_uri_to_path("file:///tmp/a%20b/resources").unwrap(),
-            PathBuf::from("/tmp/a b/resources")
-        );
-        assert!(resource_uri_to_path("file://remote/x").is_err());
     }
 }

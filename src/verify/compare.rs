@@ -3,9 +3,9 @@
 //! (position, velocity, acceleration, …). Used by `sixdof run --compare FILE` and by the
 //! verification's integration-error checks.
 
+use crate::math::wrap_pi;
 use crate::outputs::{Outputs, COLUMNS};
 use crate::refdata::RefRows;
-use std::f64::consts::PI;
 
 /// Two rows match when their times differ by less than this, s.
 pub const TIME_MATCH_S: f64 = 1e-6;
@@ -127,23 +127,13 @@ pub static GROUPS: &[Group] = &[
     ),
 ];
 
-/// An angle difference wrapped to (−π, π].
-pub fn wrap_angle(d: f64) -> f64 {
-    let w = (d + PI).rem_euclid(2.0 * PI) - PI;
-    if w == -PI {
-        PI
-    } else {
-        w
-    }
-}
-
 /// The difference of one row's group values (`a − b`, angles wrapped, quaternion sign
 /// aligned) and its size.
 pub fn group_difference(kind: GroupKind, a: &[f64], b: &[f64]) -> (Vec<f64>, f64) {
     let mut d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     match kind {
         GroupKind::Vector => {}
-        GroupKind::Angles => d.iter_mut().for_each(|x| *x = wrap_angle(*x)),
+        GroupKind::Angles => d.iter_mut().for_each(|x| *x = wrap_pi(*x)),
         GroupKind::Quaternion => {
             let plus: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + y).collect();
             if norm(&plus) < norm(&d) {
@@ -344,6 +334,7 @@ pub fn max_norm(d: &[[f64; 3]]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::PI;
 
     fn synthetic(n: usize, dt: f64) -> Vec<Outputs> {
         (0..n)
@@ -452,6 +443,6 @@ mod tests {
         assert!((d[0][0] - (6.2 - 2.0 * PI)).abs() < 1e-12);
         assert_eq!(d[1], [0.0, -0.5, 0.0]);
         assert!((max_norm(&d) - ((6.2 - 2.0 * PI).powi(2) + 1.0).sqrt()).abs() < 1e-12);
-        assert_eq!(wrap_angle(-PI), PI);
+        assert_eq!(wrap_pi(-PI), PI);
     }
 }
