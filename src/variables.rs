@@ -448,12 +448,25 @@ pub fn variables() -> &'static [Variable] {
 
 /// The variable of a value reference and type.
 pub fn by_vr(vr: u32, ty: VarType) -> Option<&'static Variable> {
-    variables().iter().find(|v| v.vr == vr && v.ty == ty)
+    by_vr_any(vr).filter(|v| v.ty == ty)
 }
 
-/// The variable of a value reference, any type.
+/// The variable of a value reference, any type. Every fmi2Get/Set of every value reference
+/// comes through here, so it is a table lookup, not a search (value references are unique
+/// and below ~1 100).
 pub fn by_vr_any(vr: u32) -> Option<&'static Variable> {
-    variables().iter().find(|v| v.vr == vr)
+    static INDEX: OnceLock<Vec<Option<u16>>> = OnceLock::new();
+    let index = INDEX.get_or_init(|| {
+        let vars = variables();
+        let n = vars.iter().map(|v| v.vr as usize + 1).max().unwrap_or(0);
+        let mut index = vec![None; n];
+        for (i, v) in vars.iter().enumerate() {
+            index[v.vr as usize] = Some(i as u16);
+        }
+        index
+    });
+    let i = (*index.get(vr as usize)?)?;
+    Some(&variables()[i as usize])
 }
 
 /// Applies parameter overrides (value references of scenario-value parameters, in value-reference
@@ -654,5 +667,18 @@ mod tests {
         assert!(err.contains("gravityGradientDegree must be >= 0"), "{err}");
         let err = set(9, 2).unwrap_err();
         assert!(err.contains("exceed the field's degree/order 8×8"), "{err}");
+    }
+
+    #[test]
+    fn value_reference_index_agrees_with_the_table() {
+        for v in variables() {
+            assert!(std::ptr::eq(by_vr_any(v.vr).unwrap(), v), "{}", v.name);
+            assert!(std::ptr::eq(by_vr(v.vr, v.ty).unwrap(), v), "{}", v.name);
+        }
+        let used: Vec<u32> = variables().iter().map(|v| v.vr).collect();
+        for vr in (0..2_000).filter(|vr| !used.contains(vr)) {
+            assert!(by_vr_any(vr).is_none(), "vr {vr}");
+        }
+        assert!(by_vr_any(u32::MAX).is_none());
     }
 }
