@@ -208,45 +208,9 @@ pub fn outputs_from_values(t: f64, values: &[f64]) -> Outputs {
         ..Default::default()
     };
     for (c, v) in COLUMNS.iter().skip(1).zip(values) {
-        set_column(&mut o, c.name, *v);
+        (c.set)(&mut o, *v);
     }
     o
-}
-
-/// Writes one column of an [`Outputs`] by name (the inverse of the column table's accessor;
-/// a unit test checks it against `COLUMNS` for every column).
-fn set_column(o: &mut Outputs, name: &str, v: f64) {
-    let axis = |s: &str| match s.rsplit('_').next() {
-        Some("X") | Some("Roll") | Some("x") => 0,
-        Some("Y") | Some("Pitch") | Some("y") => 1,
-        Some("Z") | Some("Yaw") | Some("z") => 2,
-        _ => usize::MAX,
-    };
-    let prefix = name.rsplit_once('_').map_or(name, |(p, _)| p);
-    match prefix {
-        "eiPosition_m" => o.r_j2000_m[axis(name)] = v,
-        "eiVelocity_m_s" => o.v_j2000_m_s[axis(name)] = v,
-        "eiAccel_m_s2" => o.accel_j2000_m_s2[axis(name)] = v,
-        "eiGravitation_m_s2" => o.grav_j2000_m_s2[axis(name)] = v,
-        "gePosition_m" => o.r_fixed_m[axis(name)] = v,
-        "eulerAngle_rad" => o.euler_lvlh_rad[axis(name)] = v,
-        "eulerAngleWrtEi_rad" => o.euler_j2000_rad[axis(name)] = v,
-        "bodyAngularVelocityWrtEi_rad_s" => o.w_body_rad_s[axis(name)] = v,
-        "q_eiToBody" => match name {
-            "q_eiToBody_s" => o.q_j2000_to_body[0] = v,
-            _ => o.q_j2000_to_body[axis(name) + 1] = v,
-        },
-        _ => match name {
-            "semiMajorAxis_m" => o.semi_major_axis_m = v,
-            "gast_rad" => o.gast_rad = v,
-            "latitude_rad" => o.latitude_rad = v,
-            "longitude_rad" => o.longitude_rad = v,
-            "altitudeMsl_m" => o.altitude_m = v,
-            "airDensity_kg_m3" => o.density_kg_m3 = v,
-            "ambientTemperature_dgK" => o.temperature_k = v,
-            _ => panic!("fmu_master::set_column does not know the output column '{name}'"),
-        },
-    }
 }
 
 /// The 9 input values (body force, body torque, J2000 force) of the scenario's scheduled loads
@@ -455,18 +419,6 @@ pub fn run_case_through_fmu(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn set_column_inverts_every_column_accessor() {
-        for (i, c) in COLUMNS.iter().enumerate().skip(1) {
-            let mut o = Outputs::default();
-            set_column(&mut o, c.name, 1000.0 + i as f64);
-            for (j, d) in COLUMNS.iter().enumerate().skip(1) {
-                let expect = if i == j { 1000.0 + i as f64 } else { 0.0 };
-                assert_eq!((d.get)(&o), expect, "setting {} changed {}", c.name, d.name);
-            }
-        }
-    }
 
     #[test]
     fn comm_step_lands_on_switch_times() {

@@ -33,12 +33,14 @@ pub struct Outputs {
     pub q_j2000_to_body: [f64; 4],
 }
 
-/// One output column: name, unit (FMI unit name), description, accessor.
+/// One output column: name, unit (FMI unit name), description, accessor and its inverse.
 pub struct Column {
     pub name: &'static str,
     pub unit: &'static str,
     pub description: &'static str,
     pub get: fn(&Outputs) -> f64,
+    /// Writes the column's field (a master rebuilding rows from FMU output values).
+    pub set: fn(&mut Outputs, f64),
 }
 
 macro_rules! col {
@@ -48,6 +50,7 @@ macro_rules! col {
             unit: $unit,
             description: $desc,
             get: |$o: &Outputs| $e,
+            set: |$o: &mut Outputs, v: f64| $e = v,
         }
     };
 }
@@ -250,6 +253,18 @@ pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> std::io::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn column_setter_inverts_every_column_accessor() {
+        for (i, c) in COLUMNS.iter().enumerate() {
+            let mut o = Outputs::default();
+            (c.set)(&mut o, 1000.0 + i as f64);
+            for (j, d) in COLUMNS.iter().enumerate() {
+                let expect = if i == j { 1000.0 + i as f64 } else { 0.0 };
+                assert_eq!((d.get)(&o), expect, "setting {} changed {}", c.name, d.name);
+            }
+        }
+    }
 
     #[test]
     fn names_are_unique() {
