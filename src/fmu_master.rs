@@ -334,6 +334,15 @@ pub fn run_case_through_fmu(
     source: &ScenarioSource,
     opts: &FmuRunOptions,
 ) -> Result<Vec<Outputs>> {
+    run_case_with_fmu(&Fmu::load(fmu_path)?, source, opts)
+}
+
+/// [`run_case_through_fmu`] with an FMU already loaded (unpacked once for many runs).
+pub fn run_case_with_fmu(
+    fmu: &Fmu,
+    source: &ScenarioSource,
+    opts: &FmuRunOptions,
+) -> Result<Vec<Outputs>> {
     let mut sc = source.load()?;
     if let Some(h) = opts.integration_step {
         sc.integrator.step_s = h;
@@ -353,7 +362,6 @@ pub fn run_case_through_fmu(
     }
     let ratio = ratio as u64;
 
-    let fmu = Fmu::load(fmu_path)?;
     let name = unique_instance_name("sixdof-master");
     let mut inst = fmu.instantiate(&name, false)?;
     let out_vrs = fmu.output_vrs()?;
@@ -361,7 +369,7 @@ pub fn run_case_through_fmu(
 
     let dur = sc.run.duration_s;
     initialize_dynamics(
-        &fmu,
+        fmu,
         &mut inst,
         &name,
         source,

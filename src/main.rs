@@ -292,7 +292,10 @@ fn verify(args: VerifyArgs, data: &DataDir) -> Result<()> {
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let opts = VerifyOptions {
-        runner: Runner::Fmu(fmu.clone()),
+        runner: Runner::Fmu {
+            fmu: std::sync::Arc::new(sixdof::fmu_master::Fmu::load(&fmu)?),
+            path: fmu.clone(),
+        },
         data: data.clone(),
         max_duration_s: None,
     };

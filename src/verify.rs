@@ -198,12 +198,25 @@ pub struct CaseResult {
 }
 
 /// How the cases are run.
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub enum Runner {
-    /// Through this packaged FMU with the Rust master ([`crate::fmu_master`]).
-    Fmu(PathBuf),
+    /// Through this packaged FMU with the Rust master ([`crate::fmu_master`]), unpacked once
+    /// for every run of the verification.
+    Fmu {
+        path: PathBuf,
+        fmu: std::sync::Arc<crate::fmu_master::Fmu>,
+    },
     /// In-process with the library (tests of the verification machinery itself).
     Library,
+}
+
+impl std::fmt::Debug for Runner {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Runner::Fmu { path, .. } => f.debug_tuple("Fmu").field(path).finish(),
+            Runner::Library => f.write_str("Library"),
+        }
+    }
 }
 
 /// Options of a verification.
@@ -376,16 +389,15 @@ impl VerifyOptions {
     pub fn run(&self, sc: &Scenario, case_id: Option<&str>) -> anyhow::Result<Vec<Outputs>> {
         match &self.runner {
             Runner::Library => Ok(Simulation::new(sc, &self.data)?.run(|_| {})?),
-            Runner::Fmu(path) => {
-                use crate::fmu_master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
+            Runner::Fmu { fmu, .. } => {
+                use crate::fmu_master::{run_case_with_fmu, FmuRunOptions, ScenarioSource};
                 let opts = FmuRunOptions::default();
                 match case_id {
-                    Some(id) => run_case_through_fmu(path, &ScenarioSource::Case(id.into()), &opts),
+                    Some(id) => run_case_with_fmu(fmu, &ScenarioSource::Case(id.into()), &opts),
                     None => {
                         let file = temp_scenario_path();
                         std::fs::write(&file, sc.to_toml())?;
-                        let r =
-                            run_case_through_fmu(path, &ScenarioSource::File(file.clone()), &opts);
+                        let r = run_case_with_fmu(fmu, &ScenarioSource::File(file.clone()), &opts);
                         let _ = std::fs::remove_file(&file);
                         r
                     }
@@ -396,7 +408,9 @@ impl VerifyOptions {
 
     fn runner_label(&self) -> String {
         match &self.runner {
-            Runner::Fmu(p) => format!("through the FMU {} (Rust master)", p.display()),
+            Runner::Fmu { path, .. } => {
+                format!("through the FMU {} (Rust master)", path.display())
+            }
             Runner::Library => "in-process (library)".into(),
         }
     }
