@@ -3,13 +3,12 @@
 //! adaptive high-order run (case 4 integration error). The libration theory lives in
 //! `sixdof::verify::libration`, shared with `sixdof verify`.
 
-use sixdof::analytic::{libration_periods, orbital_period};
 use sixdof::math::Vec3;
 use sixdof::outputs::Outputs;
 use sixdof::refdata::{jeod, test_data_dir, RefRows};
 use sixdof::scenario::{self, IntegratorKind, Scenario};
 use sixdof::simulation::{DataDir, Simulation};
-use sixdof::verify::libration::{self, long_axis_angles, pitch_theory};
+use sixdof::verify::libration::{self, long_axis_angles};
 use sixdof::verify::reference_errors;
 
 fn run(sc: &Scenario) -> Vec<Outputs> {
@@ -121,24 +120,9 @@ fn check_libration(id: &str) {
     let mut sc = scenario::case(id).unwrap();
     sc.run.output_interval_s = 5.0;
     let out = run(&sc);
-    let i = sc.vehicle.inertia_kg_m2;
-    let (r0, v0) = (
-        Vec3::from(sc.orbit.position_j2000_m),
-        Vec3::from(sc.orbit.velocity_j2000_m_s),
-    );
-    let t_orbit = orbital_period(&r0, &v0, sc.earth.mu_m3_s2);
-    let (p_pitch, p_oop) = libration_periods(t_orbit, i[0][0], i[1][1], i[2][2]);
-    let t: Vec<f64> = out.iter().map(|o| o.time_s).collect();
-    let (pitch, oop): (Vec<f64>, Vec<f64>) = out.iter().map(long_axis_angles).unzip();
-    // Pitch librates about the radial direction: in-plane angle 90° (long axis along −Z, up).
-    let pitch_dev: Vec<f64> = pitch
-        .iter()
-        .map(|p| p - std::f64::consts::FRAC_PI_2)
-        .collect();
-    let theory = pitch_theory(&sc, &t, pitch_dev[0]);
-    let (pp, pa) = period_and_amplitude(&t, &pitch_dev);
-    let (_, ta) = period_and_amplitude(&t, &theory);
-    let (op, oa) = period_and_amplitude(&t, &oop);
+    let l = libration::measure(&sc, &out).expect("too few crossings");
+    let ((pp, p_pitch), (pa, ta)) = (l.pitch_period, l.pitch_amplitude);
+    let ((op, p_oop), oa) = (l.oop_period, l.oop_amplitude);
     eprintln!(
         "{id}: pitch period {pp:.1} s (theory {p_pitch:.1}), amplitude {:.4}° (theory with e-forcing {:.4}°); out-of-plane period {op:.1} s (theory {p_oop:.1}), amplitude {:.4}° (1°)",
         pa.to_degrees(),
