@@ -265,9 +265,8 @@ fn main() {
         Command::Verify(args) => verify(args, &data),
     };
     if let Err(e) = result {
-        // One line: the chain of causes joined.
-        let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
-        eprintln!("sixdof: error: {}", msg.join(": "));
+        // One line: the chain of causes joined (anyhow's alternate form).
+        eprintln!("sixdof: error: {e:#}");
         std::process::exit(1);
     }
 }

@@ -234,26 +234,30 @@ pub fn kepler_errors(rows: &[Outputs], mu: f64) -> (f64, f64) {
     let r0 = Vec3::from(rows[0].r_j2000_m);
     let v0 = Vec3::from(rows[0].v_j2000_m_s);
     let a0 = crate::dynamics::semi_major_axis(&r0, &v0, mu);
+    let [position, ..] = kepler_series(rows, mu);
     let mut dr: f64 = 0.0;
     let mut da: f64 = 0.0;
-    for o in rows {
-        let (r, _) = kepler_propagate(&r0, &v0, mu, o.time_s);
-        dr = dr.max((Vec3::from(o.r_j2000_m) - r).norm());
+    for (o, (_, r)) in rows.iter().zip(&position) {
+        dr = dr.max((Vec3::from(o.r_j2000_m) - Vec3::from(*r)).norm());
         da = da.max((o.semi_major_axis_m - a0).abs());
     }
     (dr, da)
 }
 
-/// The Kepler solution from the first row's state at every row time: (t, r, v, a).
-fn kepler_series(rows: &[Outputs], mu: f64) -> Vec<(f64, Vec3, Vec3, Vec3)> {
+/// The Kepler solution from the first row's state at every row time: position, velocity and
+/// acceleration series.
+fn kepler_series(rows: &[Outputs], mu: f64) -> [Vec<(f64, [f64; 3])>; 3] {
     let r0 = Vec3::from(rows[0].r_j2000_m);
     let v0 = Vec3::from(rows[0].v_j2000_m_s);
-    rows.iter()
-        .map(|o| {
-            let (r, v) = kepler_propagate(&r0, &v0, mu, o.time_s);
-            (o.time_s, r, v, -mu / r.norm().powi(3) * r)
-        })
-        .collect()
+    let mut out: [Vec<(f64, [f64; 3])>; 3] = Default::default();
+    for o in rows {
+        let (r, v) = kepler_propagate(&r0, &v0, mu, o.time_s);
+        let a = -mu / r.norm().powi(3) * r;
+        for (series, x) in out.iter_mut().zip([r, v, a]) {
+            series.push((o.time_s, x.into()));
+        }
+    }
+    out
 }
 
 /// Per-row differences against reference rows at matching times.
@@ -274,7 +278,7 @@ pub fn reference_errors(
     let times = reference.times()?;
     let mut e = RowErrors::default();
     for (i, &t) in times.iter().enumerate() {
-        let Some(o) = rows.iter().find(|o| (o.time_s - t).abs() < 1e-6) else {
+        let Some(o) = compare::row_at(rows, t) else {
             continue;
         };
         let r = reference.vec3(i, jeod::POS)?;
@@ -521,12 +525,11 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
     let rows = match opts.run(&sc, case_id) {
         Ok(r) => r,
         Err(e) => {
-            let msg: Vec<String> = e.chain().map(|c| c.to_string()).collect();
             Pusher {
                 id,
                 checks: &mut res.checks,
             }
-            .failed(format!("run failed: {}", msg.join(": ")));
+            .failed(format!("run failed: {e:#}"));
             return res;
         }
     };
@@ -600,25 +603,16 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
             None,
             None,
         );
-        let k = kepler_series(rows, sc.earth.mu_m3_s2);
-        let ours = |q| series(rows, q);
-        for (q, f) in [
-            (Quantity::Position, 1usize),
-            (Quantity::Velocity, 2),
-            (Quantity::Acceleration, 3),
-        ] {
-            let theirs: Vec<(f64, [f64; 3])> = k
-                .iter()
-                .map(|x| {
-                    let v = match f {
-                        1 => x.1,
-                        2 => x.2,
-                        _ => x.3,
-                    };
-                    (x.0, v.into())
-                })
-                .collect();
-            let (t, d) = vector_differences(&ours(q), &theirs, false);
+        let quantities = [
+            Quantity::Position,
+            Quantity::Velocity,
+            Quantity::Acceleration,
+        ];
+        for (q, theirs) in quantities
+            .into_iter()
+            .zip(kepler_series(rows, sc.earth.mu_m3_s2))
+        {
+            let (t, d) = vector_differences(&series(rows, q), &theirs, false);
             add_diff(q, "Kepler solution", t, d);
         }
     }
@@ -636,7 +630,7 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
         a.run.duration_s = sc.run.duration_s;
         let a_id = (a == scenario::case("9A").expect("9A")).then_some("9A");
         match opts.run(&a, a_id) {
-            Err(e) => p.failed(format!("9A run failed: {e}")),
+            Err(e) => p.failed(format!("9A run failed: {e:#}")),
             Ok(a_rows) => {
                 let mut dq: f64 = 0.0;
                 let mut dw: f64 = 0.0;
@@ -692,7 +686,7 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
     };
     match (bs_rows, pair_rows) {
         (Err(e), _) => p.failed(format!("adaptive run failed: {e}")),
-        (_, Err(e)) => p.failed(format!("continuous-scheduling run failed: {e}")),
+        (_, Err(e)) => p.failed(format!("continuous-scheduling run failed: {e:#}")),
         (Ok(bs_rows), Ok(pair)) => {
             let ours = pair.as_deref().unwrap_or(rows);
             let against = if held {
@@ -901,7 +895,7 @@ fn rows_checks(
         r_rate.push((t, reference.vec3(i, jeod::ANG_VEL)?.into()));
         r_euler.push((t, [eu.roll, eu.pitch, eu.yaw]));
         if drag {
-            if let Some(o) = rows.iter().find(|o| (o.time_s - t).abs() < 1e-6) {
+            if let Some(o) = compare::row_at(rows, t) {
                 let ours = Vec3::from(o.accel_j2000_m_s2) - Vec3::from(o.grav_j2000_m_s2);
                 let theirs = reference.vec3(i, jeod::NON_GRAV)?;
                 drag_rel = drag_rel.max((ours - theirs).norm() / theirs.norm());
@@ -960,7 +954,7 @@ fn rnp_checks(
     let mut t_out = Vec::new();
     let mut d_out = Vec::new();
     for (i, &t) in times.iter().enumerate() {
-        let Some(o) = rows.iter().find(|o| (o.time_s - t).abs() < 1e-6) else {
+        let Some(o) = compare::row_at(rows, t) else {
             continue;
         };
         n += 1;
@@ -1059,7 +1053,7 @@ fn libration_checks(
     let mut uncoupled = sc.clone();
     uncoupled.attitude.pitch_deg = 90.0;
     match opts.run(&uncoupled, None) {
-        Err(e) => p.failed(format!("uncoupled libration run failed: {e}")),
+        Err(e) => p.failed(format!("uncoupled libration run failed: {e:#}")),
         Ok(u) => {
             let t: Vec<f64> = u.iter().map(|o| o.time_s).collect();
             let oop: Vec<f64> = u.iter().map(|o| libration::long_axis_angles(o).1).collect();

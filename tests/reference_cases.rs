@@ -47,7 +47,7 @@ fn case_6b_matches_reference_trajectory_and_drag() {
     let times = reference.times().unwrap();
     let mut worst: f64 = 0.0;
     for (i, t) in times.iter().enumerate() {
-        let o = out.iter().find(|o| (o.time_s - t).abs() < 1e-6).unwrap();
+        let o = sixdof::verify::compare::row_at(&out, *t).unwrap();
         let ours = Vec3::from(o.accel_j2000_m_s2) - Vec3::from(o.grav_j2000_m_s2);
         let theirs = reference.vec3(i, jeod::NON_GRAV).unwrap();
         let rel = (ours - theirs).norm() / theirs.norm();

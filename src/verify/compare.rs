@@ -186,6 +186,11 @@ pub fn table_from_outputs(rows: &[Outputs]) -> RefRows {
     }
 }
 
+/// The row at time `t` (within [`TIME_MATCH_S`]), if the run has one.
+pub fn row_at(rows: &[Outputs], t: f64) -> Option<&Outputs> {
+    rows.iter().find(|o| (o.time_s - t).abs() < TIME_MATCH_S)
+}
+
 /// Pairs (run row, reference row) with equal times (within [`TIME_MATCH_S`]).
 pub fn match_times(run: &[f64], reference: &[f64]) -> Vec<(usize, usize)> {
     let mut order: Vec<usize> = (0..reference.len()).collect();
