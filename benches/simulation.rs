@@ -43,9 +43,9 @@ fn one_step(c: &mut Criterion) {
 /// One output row (`Simulation::outputs`: the models re-evaluated at the current state, the
 /// geodetic point, Euler angles). The library run makes one per 60 s, i.e. one per 1 920 steps.
 fn outputs(c: &mut Criterion) {
-    let sim = build("FULL");
+    let mut sim = build("FULL");
     c.bench_function("outputs row (case FULL)", |b| {
-        b.iter(|| black_box(&sim).outputs())
+        b.iter(|| black_box(&mut sim).outputs())
     });
 }
 

@@ -720,15 +720,19 @@ impl Simulation {
     }
 
     /// The output quantities at the current state (the models evaluated as at the start of a
-    /// step from it, so the accelerations are the derivative at this state).
-    pub fn outputs(&self) -> Outputs {
-        let st = &self.state;
-        let mut scratch = self.scratch.clone();
-        let ctx = match self.context_with(self.t, &mut scratch.pn, &mut scratch.met_day, None) {
+    /// step from it, so the accelerations are the derivative at this state). It uses the run's
+    /// own memos and work buffers: what it leaves in them is what the next step would compute
+    /// itself (the memos hold pure functions of time), so the run does not change.
+    pub fn outputs(&mut self) -> Outputs {
+        let mut pn = std::mem::take(&mut self.scratch.pn);
+        let mut day = self.scratch.met_day;
+        let ctx = match self.context_with(self.t, &mut pn, &mut day, None) {
             Ok((c, _)) => c,
             Err(_) => self.loads_context(self.t),
         };
-        let ev = self.models.evaluate(self.t, st, &ctx, &mut scratch, true);
+        (self.scratch.pn, self.scratch.met_day) = (pn, day);
+        let st = &self.state;
+        let ev = self.models.evaluate(self.t, st, &ctx, &mut self.scratch, true);
         let r = st.r_j2000_m;
         let v = st.v_j2000_m_s;
         let t_body = st.t_j2000_to_body();
