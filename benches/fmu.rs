@@ -14,11 +14,10 @@
 //! sources for the difference to mean anything.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
-use sixdof::fmu_master::{check, unique_instance_name, Fmu};
+use fmi::fmi2::instance::{CoSimulation, InstanceCS};
+use sixdof::fmu_master::{initialize_dynamics, unique_instance_name, Fmu, ScenarioSource};
 use sixdof::scenario;
 use sixdof::simulation::{DataDir, Simulation};
-use std::ffi::CString;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
@@ -32,27 +31,8 @@ fn fmu_path() -> PathBuf {
 fn instance(fmu: &Fmu, case: &str, stop: f64) -> InstanceCS {
     let name = unique_instance_name("bench");
     let mut inst = fmu.instantiate(&name, false).expect("fmi2Instantiate");
-    check(
-        Common::setup_experiment(&mut inst, None, 0.0, Some(stop)),
-        "fmi2SetupExperiment",
-        &name,
-    )
-    .expect("setup");
-    check(
-        Common::enter_initialization_mode(&mut inst),
-        "fmi2EnterInitializationMode",
-        &name,
-    )
-    .expect("init");
-    let vr = fmu.vr("case").expect("case parameter");
-    let id = CString::new(case).expect("no NUL");
-    check(inst.set_string(&[vr], &[id]), "fmi2SetString(case)", &name).expect("case");
-    check(
-        Common::exit_initialization_mode(&mut inst),
-        "fmi2ExitInitializationMode",
-        &name,
-    )
-    .expect("exit init");
+    let source = ScenarioSource::Case(case.into());
+    initialize_dynamics(fmu, &mut inst, &name, &source, stop, None, false).expect("initialized");
     inst
 }
 

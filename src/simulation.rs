@@ -732,7 +732,9 @@ impl Simulation {
         };
         (self.scratch.pn, self.scratch.met_day) = (pn, day);
         let st = &self.state;
-        let ev = self.models.evaluate(self.t, st, &ctx, &mut self.scratch, true);
+        let ev = self
+            .models
+            .evaluate(self.t, st, &ctx, &mut self.scratch, true);
         let r = st.r_j2000_m;
         let v = st.v_j2000_m_s;
         let t_body = st.t_j2000_to_body();

@@ -27,7 +27,8 @@ pub struct ResourceDir {
 
 /// What goes into an FMU.
 pub struct PackageInputs {
-    /// `modelIdentifier`: the library is `binaries/<platform>/<modelIdentifier>.so`.
+    /// `modelIdentifier`: the library is `binaries/<platform>/<modelIdentifier>` plus the
+    /// platform's library suffix (`.so`, `.dylib`, `.dll`), as FMI 2.0 names them.
     pub model_identifier: &'static str,
     /// The cdylib (`libsixdof.so`, `libgnc_controller_fmu.so`).
     pub shared_library: PathBuf,
@@ -111,9 +112,10 @@ pub fn package(inputs: &PackageInputs, out: &Path) -> Result<()> {
         add("modelDescription.xml", inputs.model_description.as_bytes())?;
         add(
             &format!(
-                "binaries/{}/{}.so",
+                "binaries/{}/{}{}",
                 platform_folder(),
-                inputs.model_identifier
+                inputs.model_identifier,
+                std::env::consts::DLL_SUFFIX
             ),
             &lib,
         )?;
