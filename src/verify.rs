@@ -229,6 +229,25 @@ pub struct VerifyOptions {
     pub max_duration_s: Option<f64>,
 }
 
+/// Largest quaternion-component and body-rate-component differences of two runs at every
+/// row (NaN for both when the runs have different row counts).
+pub fn rotation_state_difference(a: &[Outputs], b: &[Outputs]) -> (f64, f64) {
+    if a.len() != b.len() {
+        return (f64::NAN, f64::NAN);
+    }
+    let mut dq: f64 = 0.0;
+    let mut dw: f64 = 0.0;
+    for (x, y) in a.iter().zip(b) {
+        for k in 0..4 {
+            dq = dq.max((x.q_j2000_to_body[k] - y.q_j2000_to_body[k]).abs());
+        }
+        for k in 0..3 {
+            dw = dw.max((x.w_body_rad_s[k] - y.w_body_rad_s[k]).abs());
+        }
+    }
+    (dq, dw)
+}
+
 /// Max |Δr| and |Δa| of a run against the two-body solution from the same initial state.
 pub fn kepler_errors(rows: &[Outputs], mu: f64) -> (f64, f64) {
     let r0 = Vec3::from(rows[0].r_j2000_m);
@@ -632,19 +651,7 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
         match opts.run(&a, a_id) {
             Err(e) => p.failed(format!("9A run failed: {e:#}")),
             Ok(a_rows) => {
-                let mut dq: f64 = 0.0;
-                let mut dw: f64 = 0.0;
-                for (x, y) in a_rows.iter().zip(rows) {
-                    for k in 0..4 {
-                        dq = dq.max((x.q_j2000_to_body[k] - y.q_j2000_to_body[k]).abs());
-                    }
-                    for k in 0..3 {
-                        dw = dw.max((x.w_body_rad_s[k] - y.w_body_rad_s[k]).abs());
-                    }
-                }
-                if a_rows.len() != rows.len() {
-                    dq = f64::NAN;
-                }
+                let (dq, dw) = rotation_state_difference(&a_rows, rows);
                 let note = Some("9C (torque and force) vs 9A (torque only), every row".to_string());
                 p.push(
                     "quaternion vs 9A (max component)",
@@ -818,7 +825,6 @@ fn constants_checks(res: &mut CaseResult, sc: &Scenario) {
 }
 
 type QuantityDiff = (Quantity, Vec<f64>, Vec<[f64; 3]>);
-type TimeSeries3 = (Vec<f64>, Vec<[f64; 3]>);
 
 /// Checks against the reference simulation's state rows; returns the difference series.
 fn rows_checks(
@@ -944,7 +950,7 @@ fn rnp_checks(
     rnp: &RefRows,
     path: &std::path::Path,
     p: &mut Pusher,
-) -> Result<Option<TimeSeries3>, crate::refdata::RefDataError> {
+) -> Result<Option<TimedDiffs>, crate::refdata::RefDataError> {
     let times = rnp.times()?;
     let gast = rnp.column("earth.rnp.RJ2000.theta_gast")?;
     let mut dg: f64 = 0.0;

@@ -331,39 +331,3 @@ fn controller_model_description_is_checked_in_and_packaged() {
         gnc_controller::variables().len()
     );
 }
-
-#[test]
-fn controller_law_unit_checks() {
-    // The same checks as the gnc-controller crate's unit tests (which `cargo test` at the
-    // workspace root does not run): zero torque at the target, restoring sign, saturation.
-    let r = [7.0e6, 0.0, 0.0];
-    let v = [0.0, 7.546e3, 0.0];
-    let q =
-        gnc_controller::control::quat_from_transform(&gnc_controller::control::lvlh_axes(&r, &v));
-    let wy = -(r[0] * v[1]) / (r[0] * r[0]);
-    let at = Measurements {
-        q,
-        w: [0.0, wy, 0.0],
-        r,
-        v,
-    };
-    let no_ff = Gains {
-        feed_forward: false,
-        saturate: false,
-        ..Gains::station()
-    };
-    let c = control(&no_ff, &at);
-    assert!(c.torque.iter().all(|t| t.abs() < 1e-9), "{:?}", c.torque);
-    for axis in 0..3 {
-        let a = 0.01f64;
-        let mut d = [(a / 2.0).cos(), 0.0, 0.0, 0.0];
-        d[axis + 1] = (a / 2.0).sin();
-        let qd = gnc_controller::control::quat_mul(&q, &d);
-        let c = control(&no_ff, &Measurements { q: qd, ..at });
-        assert!(c.torque[axis] < 0.0, "axis {axis}: {:?}", c.torque);
-    }
-    let mut far = at;
-    far.q = gnc_controller::control::quat_mul(&q, &[0.9, 0.0, (1.0f64 - 0.81).sqrt(), 0.0]);
-    let c = control(&Gains::station(), &far);
-    assert!(c.saturated && c.torque[1] == -2000.0, "{c:?}");
-}

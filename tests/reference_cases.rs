@@ -92,16 +92,7 @@ fn case_9c_rotation_equals_9a() {
     // force) equals 9A (torque only) at every row.
     let a = run(&scenario::case("9A").unwrap());
     let c = run(&scenario::case("9C").unwrap());
-    let mut dq: f64 = 0.0;
-    let mut dw: f64 = 0.0;
-    for (x, y) in a.iter().zip(&c) {
-        for k in 0..4 {
-            dq = dq.max((x.q_j2000_to_body[k] - y.q_j2000_to_body[k]).abs());
-        }
-        for k in 0..3 {
-            dw = dw.max((x.w_body_rad_s[k] - y.w_body_rad_s[k]).abs());
-        }
-    }
+    let (dq, dw) = sixdof::verify::rotation_state_difference(&a, &c);
     eprintln!("9C vs 9A: max |dq| = {dq:.1e}, max |dw| = {dw:.1e}");
     assert!(dq <= 1e-15 && dw <= 1e-18, "dq {dq}, dw {dw}");
     // ...while the force does move the orbit (≈ ½ a t² over the 1000 s burn: ~12 m).

@@ -60,12 +60,6 @@ fn tick_label(v: f64, span: f64) -> String {
     }
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-}
-
 /// One plot of the three components of a vector quantity against time: an SVG document.
 /// Non-finite values are dropped from the curves (and said in the title).
 pub fn plot_components(
@@ -79,8 +73,8 @@ pub fn plot_components(
         Ok(s) => s,
         Err(e) => format!(
             "<svg width=\"{WIDTH}\" height=\"{HEIGHT}\" xmlns=\"http://www.w3.org/2000/svg\"><text x=\"10\" y=\"20\" font-family=\"sans-serif\" font-size=\"12\">{}: plot failed: {}</text></svg>",
-            escape(title),
-            escape(&e)
+            super::report::esc(title),
+            super::report::esc(&e)
         ),
     }
 }

@@ -6,7 +6,8 @@ use super::{plots, CaseResult, Outcome, Quantity, Summary};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-fn esc(s: &str) -> String {
+/// Text escaped for HTML and SVG (element content and attribute values).
+pub(super) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
