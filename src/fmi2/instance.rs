@@ -294,11 +294,17 @@ impl Instance {
         self.sim.is_some() && self.phase != Phase::InitializationMode
     }
 
-    fn scenario_value(&self, fname: &str, v: &Variable) -> CallResult<Scenario> {
+    /// The scenario a parameter value is read from: the running simulation's (borrowed, not
+    /// copied per value reference), or before it exists the base scenario of the parameters.
+    fn scenario_value(
+        &self,
+        fname: &str,
+        v: &Variable,
+    ) -> CallResult<std::borrow::Cow<'_, Scenario>> {
         if let (true, Some(sim)) = (self.params_from_sim(), &self.sim) {
-            return Ok(sim.scenario().clone());
+            return Ok(std::borrow::Cow::Borrowed(sim.scenario()));
         }
-        self.params.base_scenario().map_err(|e| {
+        self.params.base_scenario().map(std::borrow::Cow::Owned).map_err(|e| {
             Failure::error(format!(
                 "{fname}: cannot read {} (vr {}): {e}",
                 v.name, v.vr
@@ -319,7 +325,7 @@ impl Instance {
                 Access::Input(i) => self.inputs[i],
                 Access::Real { get, .. } => match self.params.overrides.get(vr) {
                     Some(Value::Real(x)) if !self.params_from_sim() => *x,
-                    _ => get(&self.scenario_value(f, v)?),
+                    _ => get(&*self.scenario_value(f, v)?),
                 },
                 _ => unreachable!("real variable with non-real access"),
             };
@@ -335,7 +341,7 @@ impl Instance {
             out[k] = match v.access {
                 Access::Integer { get, .. } => match self.params.overrides.get(vr) {
                     Some(Value::Integer(x)) if !self.params_from_sim() => *x,
-                    _ => get(&self.scenario_value(f, v)?),
+                    _ => get(&*self.scenario_value(f, v)?),
                 },
                 _ => unreachable!("integer variable with non-integer access"),
             };
@@ -352,7 +358,7 @@ impl Instance {
                 Access::InternalLoads => self.params.internal_loads,
                 Access::Boolean { get, .. } => match self.params.overrides.get(vr) {
                     Some(Value::Boolean(x)) if !self.params_from_sim() => *x,
-                    _ => get(&self.scenario_value(f, v)?),
+                    _ => get(&*self.scenario_value(f, v)?),
                 },
                 _ => unreachable!("boolean variable with non-boolean access"),
             };
