@@ -698,23 +698,28 @@ const CELL_EDGES: [f64; 9] = [
 ];
 const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
 
-/// ∫ g/T dz from `CELL_EDGES[first]` to `z` over the MET cells, (m/s²)·km/K.
-fn integrate_g_over_t(profile: &Profile, first: usize, z: f64) -> f64 {
+/// ∫ g/T dz over each MET diffusion cell (index 1..8) below `z`, (m/s²)·km/K: whole cells
+/// by their precomputed nodes, the cell containing `z` up to `z`, `None` above `z`. The
+/// diffusion integral from 105 km and the hydrogen one from 500 km are sums of these, so no
+/// cell is integrated twice.
+fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
     let f = |x: f64| gravity(x) / profile.temperature(x);
     let cells = cell_nodes();
-    let mut sum = 0.0;
-    for i in first..8 {
+    std::array::from_fn(|i| {
         let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
-        if lo >= z {
-            break;
-        }
-        sum += if z >= hi {
-            cells[i].integrate(profile)
+        if i == 0 || lo >= z {
+            None
+        } else if z >= hi {
+            Some(cells[i].integrate(profile))
         } else {
-            gauss(CELL_ORDER[i], lo, z, &f)
-        };
-    }
-    sum
+            Some(gauss(CELL_ORDER[i], lo, z, &f))
+        }
+    })
+}
+
+/// ∫ g/T dz from `CELL_EDGES[first]` to `z`: the cells' integrals summed in altitude order.
+fn sum_from(cells: &[Option<f64>; 8], first: usize) -> f64 {
+    cells[first..].iter().flatten().fold(0.0, |sum, c| sum + c)
 }
 
 /// Densities, temperature and composition at altitude `z` km for exospheric temperature
@@ -751,7 +756,8 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let mut mean_mol = m1;
     if z > Z_BARO {
         // Diffusion equation (eq. 5) from 105 km.
-        let i1 = integrate_g_over_t(&profile, 1, z) / R_GAS;
+        let cells = cell_integrals_g_over_t(&profile, z);
+        let i1 = sum_from(&cells, 1) / R_GAS;
         let ratio = t1 / temperature;
         for k in [I_N2, I_O2, I_O, I_AR, I_HE] {
             n[k] *= ratio * (-SPECIES_MASS[k] * i1).exp();
@@ -764,7 +770,7 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
             let t500 = profile.temperature(500.0);
             let lt = t500.log10();
             let n500 = 10f64.powf(73.13 - 39.40 * lt + 5.5 * lt * lt + 6.0);
-            let i500 = integrate_g_over_t(&profile, 6, z) / R_GAS;
+            let i500 = sum_from(&cells, 6) / R_GAS;
             n[I_H] = n500 * (t500 / temperature) * (-SPECIES_MASS[I_H] * i500).exp();
         }
     }

@@ -304,12 +304,15 @@ impl Instance {
         if let (true, Some(sim)) = (self.params_from_sim(), &self.sim) {
             return Ok(std::borrow::Cow::Borrowed(sim.scenario()));
         }
-        self.params.base_scenario().map(std::borrow::Cow::Owned).map_err(|e| {
-            Failure::error(format!(
-                "{fname}: cannot read {} (vr {}): {e}",
-                v.name, v.vr
-            ))
-        })
+        self.params
+            .base_scenario()
+            .map(std::borrow::Cow::Owned)
+            .map_err(|e| {
+                Failure::error(format!(
+                    "{fname}: cannot read {} (vr {}): {e}",
+                    v.name, v.vr
+                ))
+            })
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> CallResult<Status> {
