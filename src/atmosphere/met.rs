@@ -39,7 +39,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 use super::AtmosphereError;
 use crate::geodetic::Geodetic;
 use crate::math::{floor_f64, wrap_pi};
-use crate::time::{JD_J2000, SECONDS_PER_DAY};
+use crate::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
 
 /// Lowest altitude of the model, m.
 pub const MET_MIN_ALTITUDE_M: f64 = 90_000.0;
@@ -337,18 +337,15 @@ fn year_start_days(days_since_1970: i64) -> i64 {
     let mp = (5 * doy_from_march + 2) / 153;
     let month = if mp < 10 { mp + 3 } else { mp - 9 };
     let year = yoe + era * 400 + i64::from(month <= 2);
-    days_from_civil(year, 1, 1)
-}
-
-/// Days since 1970-01-01 of a proleptic-Gregorian date (Hinnant's algorithm).
-fn days_from_civil(y: i64, m: i64, d: i64) -> i64 {
-    let y = if m <= 2 { y - 1 } else { y };
-    let era = y.div_euclid(400);
-    let yoe = y - era * 400;
-    let mp = if m > 2 { m - 3 } else { m + 9 };
-    let doy = (153 * mp + 2) / 5 + d - 1;
-    let doe = yoe * 365 + yoe / 4 - yoe / 100 + doy;
-    era * 146_097 + doe - 719_468
+    let jan1 = CalendarDate {
+        year: year as i32,
+        month: 1,
+        day: 1,
+        hour: 0,
+        minute: 0,
+        second: 0.0,
+    };
+    (jan1.jd_at_midnight() - JD_1970) as i64 // exact: both half-integers
 }
 
 /// Julian date of 1970-01-01 0h.
