@@ -43,8 +43,12 @@ pub const MEASUREMENT_NAMES: [&str; 13] = [
     "eiVelocity_m_s_Y",
     "eiVelocity_m_s_Z",
 ];
-/// The controller's commands = the dynamics' torque inputs.
-pub const TORQUE_NAMES: [&str; 3] = ["torqueBody_Nm_X", "torqueBody_Nm_Y", "torqueBody_Nm_Z"];
+/// The controller's commands = the dynamics' torque inputs (its variable table's names).
+pub const TORQUE_NAMES: [&str; 3] = [
+    crate::variables::INPUT_NAMES[3].0,
+    crate::variables::INPUT_NAMES[4].0,
+    crate::variables::INPUT_NAMES[5].0,
+];
 
 /// A controller parameter value set by the master.
 #[derive(Debug, Clone, PartialEq)]
@@ -372,6 +376,14 @@ pub fn summarize(rows: &[ClosedLoopRow], threshold_deg: f64, steady_from_s: f64)
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn measurements_are_dynamics_output_columns() {
+        let names: Vec<&str> = crate::outputs::COLUMNS.iter().map(|c| c.name).collect();
+        for m in MEASUREMENT_NAMES {
+            assert!(names.contains(&m), "{m} is not an output column");
+        }
+    }
 
     #[test]
     fn csv_round_trip_is_exact() {

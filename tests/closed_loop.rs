@@ -331,3 +331,17 @@ fn controller_model_description_is_checked_in_and_packaged() {
         gnc_controller::variables().len()
     );
 }
+
+#[test]
+fn controller_ports_are_named_as_the_master_wires_them() {
+    // The controller crate is the "external" flight software: it names its ports itself, and
+    // the master wires them by name to the dynamics FMU's.
+    assert_eq!(
+        gnc_controller::INPUT_NAMES,
+        sixdof::closed_loop::MEASUREMENT_NAMES
+    );
+    assert_eq!(
+        gnc_controller::TORQUE_NAMES,
+        sixdof::closed_loop::TORQUE_NAMES
+    );
+}
