@@ -552,11 +552,7 @@ fn xml_with_guid(guid: &str) -> String {
                         description: v.description,
                         causality: v.causality.name(),
                         variability: v.variability.name(),
-                        initial: match v.causality {
-                            Causality::Parameter => Some("exact"),
-                            Causality::Output => Some("calculated"),
-                            Causality::Input => None,
-                        },
+                        initial: v.causality.initial(),
                         ty: match (v.ty, start) {
                             (VarType::Real, Some(Value::Real(x))) => xml::TypeXml::Real {
                                 unit: v.unit,
@@ -581,15 +577,9 @@ fn xml_with_guid(guid: &str) -> String {
                 })
                 .collect(),
         },
-        model_structure: {
-            let outs: Vec<usize> = vars
-                .iter()
-                .enumerate()
-                .filter(|(_, v)| v.causality == Causality::Output)
-                .map(|(i, _)| i + 1)
-                .collect();
-            xml::ModelStructure::outputs(&outs)
-        },
+        model_structure: xml::ModelStructure::outputs(&Causality::output_indices(
+            vars.iter().map(|v| v.causality),
+        )),
     };
     xml::write(&md)
 }

@@ -29,6 +29,26 @@ impl Causality {
             Causality::Output => "output",
         }
     }
+
+    /// The `initial` attribute of a variable of this causality (parameters exact, outputs
+    /// calculated, inputs none).
+    pub fn initial(self) -> Option<&'static str> {
+        match self {
+            Causality::Parameter => Some("exact"),
+            Causality::Output => Some("calculated"),
+            Causality::Input => None,
+        }
+    }
+
+    /// 1-based indices of the outputs in a list of variables' causalities (`<ModelStructure>`).
+    pub fn output_indices(causalities: impl IntoIterator<Item = Causality>) -> Vec<usize> {
+        causalities
+            .into_iter()
+            .enumerate()
+            .filter(|(_, c)| *c == Causality::Output)
+            .map(|(i, _)| i + 1)
+            .collect()
+    }
 }
 
 /// Start value (and type) of a variable.
@@ -97,11 +117,7 @@ pub fn model_variables<M: Model>() -> (xml::ModelVariables, Vec<usize>) {
                 (_, Start::Boolean(_)) => "discrete",
                 _ => "continuous",
             },
-            initial: match v.causality {
-                Causality::Parameter => Some("exact"),
-                Causality::Output => Some("calculated"),
-                Causality::Input => None,
-            },
+            initial: v.causality.initial(),
             ty: match (v.start, v.causality) {
                 (Start::Real(_), Causality::Output) => xml::TypeXml::Real {
                     unit: v.unit,
@@ -116,12 +132,7 @@ pub fn model_variables<M: Model>() -> (xml::ModelVariables, Vec<usize>) {
             },
         })
         .collect();
-    let outs = vars
-        .iter()
-        .enumerate()
-        .filter(|(_, v)| v.causality == Causality::Output)
-        .map(|(i, _)| i + 1)
-        .collect();
+    let outs = Causality::output_indices(vars.iter().map(|v| v.causality));
     (xml::ModelVariables { vars: sv }, outs)
 }
 
