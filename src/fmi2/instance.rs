@@ -68,6 +68,7 @@ pub struct SavedState {
     pub start_time: f64,
     pub stop_time: Option<f64>,
     /// The simulation (after initialization): its scenario as TOML and its mutable state.
+    /// Filled only in serialized states; an in-memory state keeps the simulation itself.
     pub sim: Option<(String, Snapshot)>,
 }
 
@@ -660,7 +661,7 @@ impl Instance {
                 inputs: self.inputs,
                 start_time: self.start_time,
                 stop_time: self.stop_time,
-                sim: sim.as_ref().map(|s| (s.scenario().to_toml(), s.snapshot())),
+                sim: None,
             },
             sim,
         })
@@ -697,7 +698,16 @@ impl Instance {
     }
 
     pub fn serialize_state(st: &FmuState) -> Vec<u8> {
-        serde_json::to_vec(&st.saved).expect("FMU state serialises")
+        // The simulation goes in as its scenario and snapshot only here, when it is needed.
+        let sim = match (&st.sim, &st.saved.sim) {
+            (Some(s), _) => Some((s.scenario().to_toml(), s.snapshot())),
+            (None, saved) => saved.clone(),
+        };
+        let saved = SavedState {
+            sim,
+            ..st.saved.clone()
+        };
+        serde_json::to_vec(&saved).expect("FMU state serialises")
     }
 
     pub fn deserialize_state(&self, bytes: &[u8]) -> CallResult<FmuState> {
