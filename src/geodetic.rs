@@ -1,8 +1,10 @@
 //! Geodetic coordinates on a reference ellipsoid (WGS-84 by default): Earth-fixed Cartesian
 //! position ↔ (geodetic latitude, longitude, height above the ellipsoid).
 //!
-//! Fixed → geodetic uses Bowring's parametric-latitude iteration, run to convergence (two or
-//! three passes for any Earth-orbit altitude), and the height formula
+//! Fixed → geodetic uses Bowring's parametric-latitude iteration, run to convergence at the last
+//! bit (three or four passes in low Earth orbit, the last one confirming; an iterate that
+//! alternates by one ulp, about 0.3 % of positions, stops at the 16-pass cap), and the height
+//! formula
 //! `h = p cos φ + z sin φ − a √(1 − e² sin² φ)`, which divides by neither cos φ nor sin φ and is
 //! therefore exact at the poles and the equator. Valid from well below the surface (−1 km tested)
 //! to beyond geostationary altitude (40 000 km tested); not intended within ~50 km of the Earth's

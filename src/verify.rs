@@ -366,9 +366,11 @@ fn criterion_attitude(id: &str) -> Option<f64> {
     }
 }
 
-/// Project goals (position, attitude, rate) against the reference rows, from the issues.
-type Goal = Option<(f64, &'static str)>;
-fn goals(id: &str) -> (Goal, Goal, Goal) {
+/// A project goal: the bound and the issue that set it.
+pub type Goal = Option<(f64, &'static str)>;
+/// Project goals (position, attitude, rate) against the reference rows, from the issues (the
+/// bounds `tests/reference_cases.rs` asserts too).
+pub fn goals(id: &str) -> (Goal, Goal, Goal) {
     match id {
         "3B" => (Some((1e-2, "issue 5")), None, None),
         "6B" => (Some((1e-1, "issue 7")), None, None),

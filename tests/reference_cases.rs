@@ -66,9 +66,12 @@ fn case_9d_matches_reference_rows() {
         "9D: {} rows, max |dr| = {dr:.3e} m, |dw| = {dw:.3e} rad/s, attitude {da:.3e} rad",
         e.time.len()
     );
-    assert!(dr < 1e-4, "max |dr| {dr}");
-    assert!(dw < 1e-9, "max |dw| {dw}");
-    assert!(da < 1e-6, "max attitude {da}");
+    // The goals, as verify reports them: 1e-4 m, 1e-6 rad, 1e-9 rad/s.
+    let (pos, att, rate) = sixdof::verify::goals("9D");
+    let bound = |g: sixdof::verify::Goal| g.expect("9D has the goal").0;
+    assert!(dr < bound(pos), "max |dr| {dr}");
+    assert!(dw < bound(rate), "max |dw| {dw}");
+    assert!(da < bound(att), "max attitude {da}");
 }
 
 #[test]
@@ -82,8 +85,11 @@ fn case_10d_matches_reference_rows() {
         e.time.last().unwrap()
     );
     assert_eq!(*e.time.last().unwrap(), 28_800.0);
-    assert!(da < 0.01f64.to_radians(), "attitude {da}");
-    assert!(dw < 1e-7, "rate {dw}");
+    // The goals, as verify reports them: 0.01°, 1e-7 rad/s.
+    let (_, att, rate) = sixdof::verify::goals("10D");
+    let bound = |g: sixdof::verify::Goal| g.expect("10D has the goal").0;
+    assert!(da < bound(att), "attitude {da}");
+    assert!(dw < bound(rate), "rate {dw}");
 }
 
 #[test]
