@@ -1,6 +1,6 @@
 //! `fmi2DoStep` overhead over the direct library step: the packaged FMU (`target/fmu/SixDof.fmu`,
 //! build it first with `cargo run --release -p fmu-build`) loaded with the crate's Rust master
-//! ([`sixdof::fmu_master::Fmu`]) and stepped with communication step = integration step
+//! ([`sixdof::fmi2::master::Fmu`]) and stepped with communication step = integration step
 //! (0.03125 s), against `Simulation::advance_to(t + h)` on the same case.
 //!
 //! Two measurements:
@@ -15,9 +15,9 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use fmi::fmi2::instance::{CoSimulation, InstanceCS};
-use sixdof::fmu_master::{initialize_dynamics, unique_instance_name, Fmu, ScenarioSource};
-use sixdof::scenario;
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::fmi2::master::{initialize_dynamics, unique_instance_name, Fmu, ScenarioSource};
+use sixdof::sim::scenario;
+use sixdof::sim::simulation::{DataDir, Simulation};
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 

@@ -2,7 +2,7 @@
 //! gravity-gradient tensor. Run with `cargo bench --bench gravity`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use sixdof::gravity::{GravityField, SphericalHarmonicGravity, REFERENCE_GM_M3_S2};
+use sixdof::environment::gravity::{GravityField, SphericalHarmonicGravity, REFERENCE_GM_M3_S2};
 use sixdof::math::Vec3;
 
 fn bench(c: &mut Criterion) {

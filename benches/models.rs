@@ -7,24 +7,24 @@
 //! derivative calls, an 8-hour run at 32 Hz makes 921 600 steps.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use sixdof::atmosphere::met::{
+use sixdof::environment::atmosphere::met::{
     solar_angles, solar_angles_memo, MetDayMemo, MetModel, SolarPositionModel,
 };
-use sixdof::atmosphere::Atmosphere;
-use sixdof::drag::{drag_acceleration, reference_wind_j2000};
-use sixdof::dynamics::{
+use sixdof::environment::atmosphere::Atmosphere;
+use sixdof::environment::drag::{drag_acceleration, reference_wind_j2000};
+use sixdof::environment::ephemeris::Ephemeris;
+use sixdof::environment::gravity::{GravityField, SphericalHarmonicGravity, REFERENCE_GM_M3_S2};
+use sixdof::environment::gravity_torque::{spherical_earth_torque, tensor_torque};
+use sixdof::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
+use sixdof::frames::earth_orientation::{EarthOrientation, PnCache, RnpMode};
+use sixdof::frames::geodetic::fixed_to_geodetic;
+use sixdof::frames::time::TimeModel;
+use sixdof::math::{Mat3, Quat, Vec3};
+use sixdof::sim::dynamics::{
     point_mass_gravity, state_derivative, BodyState, Loads, MassProperties, StateVec,
 };
-use sixdof::ephemeris::Ephemeris;
-use sixdof::geodetic::fixed_to_geodetic;
-use sixdof::gravity::{GravityField, SphericalHarmonicGravity, REFERENCE_GM_M3_S2};
-use sixdof::gravity_torque::{spherical_earth_torque, tensor_torque};
-use sixdof::math::{Mat3, Quat, Vec3};
-use sixdof::rnp::{EarthOrientation, PnCache, RnpMode};
-use sixdof::scenario;
-use sixdof::simulation::{DataDir, Simulation};
-use sixdof::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
-use sixdof::time::TimeModel;
+use sixdof::sim::scenario;
+use sixdof::sim::simulation::{DataDir, Simulation};
 
 /// Everything a FULL derivative call sees at t = 0.
 struct Fixture {

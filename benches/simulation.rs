@@ -4,8 +4,8 @@
 //! alone takes about a minute (`cargo bench --bench simulation -- "whole case"`).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use sixdof::scenario;
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::sim::scenario;
+use sixdof::sim::simulation::{DataDir, Simulation};
 use std::time::{Duration, Instant};
 
 fn build(case: &str) -> Simulation {

@@ -1,29 +1,24 @@
 //! `sixdof`: a verified 6-DOF spacecraft dynamics simulation of the NESC orbital check cases.
 //!
-//! One module per physical model, each a plain function of state and time; [`simulation`]
-//! composes them from a [`scenario`]; [`fmi2`] is a thin FMI 2.0 co-simulation layer that owns
-//! no physics.
+//! The source is layered; a module imports only from its own layer or a layer listed above it
+//! here (enforced by `tests/layering.rs`):
+//!
+//! * [`math`]: vectors, matrices, quaternions, small numerics (imports nothing of the crate).
+//! * [`reference`]: independent references (reference rows, analytic solutions).
+//! * [`frames`]: time scales, Earth orientation, geodesy, attitude conventions.
+//! * [`environment`]: the physical models (gravity, atmosphere, ephemeris, third body, drag,
+//!   gravity torque), plain functions of state and time.
+//! * [`sim`]: scenario, simulation, dynamics, integrators, outputs.
+//! * [`fmi2`]: the FMI 2.0 face (C API instance, variable table, Rust master, closed loop); it
+//!   owns no physics.
+//! * [`verify`]: the verification harness (checks, report, plots).
+//!
+//! The CLI (`src/main.rs`) sits on top.
 
-pub mod analytic;
-pub mod atmosphere;
-pub mod attitude;
-pub mod closed_loop;
-pub mod drag;
-pub mod dynamics;
-pub mod ephemeris;
+pub mod environment;
 pub mod fmi2;
-pub mod fmu_master;
-pub mod geodetic;
-pub mod gravity;
-pub mod gravity_torque;
-pub mod integrator;
+pub mod frames;
 pub mod math;
-pub mod outputs;
-pub mod refdata;
-pub mod rnp;
-pub mod scenario;
-pub mod simulation;
-pub mod third_body;
-pub mod time;
-pub mod variables;
+pub mod reference;
+pub mod sim;
 pub mod verify;

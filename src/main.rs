@@ -3,8 +3,8 @@
 use anyhow::{bail, Context, Result};
 use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
-use sixdof::scenario::{self, IntegratorKind, Scenario};
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::sim::scenario::{self, IntegratorKind, Scenario};
+use sixdof::sim::simulation::{DataDir, Simulation};
 use std::path::PathBuf;
 
 #[derive(Parser)]
@@ -142,7 +142,7 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     let reference = match &args.compare {
         Some(p) => Some(
             // The error names the file already (and its cause once).
-            sixdof::refdata::RefRows::load(p)
+            sixdof::reference::refdata::RefRows::load(p)
                 .map_err(|e| anyhow::anyhow!("cannot read the comparison file: {e}"))?,
         ),
         None => None,
@@ -170,7 +170,7 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     for w in sim.warnings() {
         eprintln!("sixdof: warning: case {}: {w}", sc.name);
     }
-    sixdof::outputs::write_csv(w, &rows)
+    sixdof::sim::outputs::write_csv(w, &rows)
         .with_context(|| format!("writing {}", args.out.display()))?;
     if !args.quiet {
         eprintln!("wrote {} rows to {}", rows.len(), args.out.display());
@@ -181,8 +181,8 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
 /// `run --compare FILE`: max errors per column group against the reference CSV.
 fn compare_with(
     args: &RunArgs,
-    reference: Option<&sixdof::refdata::RefRows>,
-    rows: &[sixdof::outputs::Outputs],
+    reference: Option<&sixdof::reference::refdata::RefRows>,
+    rows: &[sixdof::sim::outputs::Outputs],
 ) -> Result<()> {
     use sixdof::verify::compare::{compare_tables, format_comparison, table_from_outputs};
     let (Some(reference), Some(path)) = (reference, &args.compare) else {
@@ -204,8 +204,8 @@ fn run_through_fmu(
     args: &RunArgs,
     fmu: &std::path::Path,
     w: impl std::io::Write,
-) -> Result<Vec<sixdof::outputs::Outputs>> {
-    use sixdof::fmu_master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
+) -> Result<Vec<sixdof::sim::outputs::Outputs>> {
+    use sixdof::fmi2::master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
     if args.integrator.is_some() {
         bail!("--integrator cannot be combined with --fmu (the FMU has no integrator parameter)");
     }
@@ -222,7 +222,7 @@ fn run_through_fmu(
     };
     let rows = run_case_through_fmu(fmu, &source, &opts)
         .with_context(|| format!("running through the FMU {}", fmu.display()))?;
-    sixdof::outputs::write_csv(w, &rows)
+    sixdof::sim::outputs::write_csv(w, &rows)
         .with_context(|| format!("writing {}", args.out.display()))?;
     if !args.quiet {
         eprintln!(
@@ -292,7 +292,7 @@ fn verify(args: VerifyArgs, data: &DataDir) -> Result<()> {
         .with_context(|| format!("cannot create {}", args.out.display()))?;
     let opts = VerifyOptions {
         runner: Runner::Fmu {
-            fmu: std::sync::Arc::new(sixdof::fmu_master::Fmu::load(&fmu)?),
+            fmu: std::sync::Arc::new(sixdof::fmi2::master::Fmu::load(&fmu)?),
             path: fmu.clone(),
         },
         data: data.clone(),

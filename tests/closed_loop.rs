@@ -1,6 +1,6 @@
 //! Closed loop with external GN&C flight software (issue 10): the dynamics FMU and the example
 //! controller FMU (`GncController.fmu`) co-simulated by the Rust master
-//! (`sixdof::closed_loop`), on the `closed-loop` case (station on the case 2 orbit, 20° off
+//! (`sixdof::fmi2::closed_loop`), on the `closed-loop` case (station on the case 2 orbit, 20° off
 //! LVLH hold, 0.05°/s per axis relative rates, 2 h).
 //!
 //! * The controller slews to LVLH and holds it: pointing error below 0.1° from 1200 s on and
@@ -19,13 +19,13 @@
 mod fmu_common;
 
 use gnc_controller::control::{control, Gains, Measurements};
-use sixdof::closed_loop::{
+use sixdof::fmi2::closed_loop::{
     read_csv, run_closed_loop, summarize, write_csv, ClosedLoopOptions, ClosedLoopRow, ParamValue,
     Summary,
 };
-use sixdof::fmu_master::ScenarioSource;
-use sixdof::scenario;
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::fmi2::master::ScenarioSource;
+use sixdof::sim::scenario;
+use sixdof::sim::simulation::{DataDir, Simulation};
 use std::process::Command;
 
 const CASE: &str = "closed-loop";
@@ -323,7 +323,7 @@ fn controller_model_description_is_checked_in_and_packaged() {
         std::fs::read_to_string(path).unwrap_or_default() == generated,
         "{path} differs from the generated one; regenerate it with `cargo run --release -p fmu-build -- --model-description-only`"
     );
-    let fmu = sixdof::fmu_master::Fmu::load(fmu_common::controller_fmu_path()).unwrap();
+    let fmu = sixdof::fmi2::master::Fmu::load(fmu_common::controller_fmu_path()).unwrap();
     let md = fmi::traits::FmiImport::model_description(&fmu.import);
     assert_eq!(md.guid, gnc_controller::guid());
     assert_eq!(
@@ -338,10 +338,10 @@ fn controller_ports_are_named_as_the_master_wires_them() {
     // the master wires them by name to the dynamics FMU's.
     assert_eq!(
         gnc_controller::INPUT_NAMES,
-        sixdof::closed_loop::MEASUREMENT_NAMES
+        sixdof::fmi2::closed_loop::MEASUREMENT_NAMES
     );
     assert_eq!(
         gnc_controller::TORQUE_NAMES,
-        sixdof::closed_loop::TORQUE_NAMES
+        sixdof::fmi2::closed_loop::TORQUE_NAMES
     );
 }

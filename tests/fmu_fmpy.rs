@@ -5,8 +5,8 @@
 
 mod fmu_common;
 
-use sixdof::fmu_master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::fmi2::master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
+use sixdof::sim::simulation::{DataDir, Simulation};
 use std::process::Command;
 
 #[test]
@@ -31,13 +31,13 @@ fn fmpy_validates_simulates_and_agrees_with_the_rust_master() {
         &FmuRunOptions::default(),
     )
     .unwrap();
-    sixdof::outputs::write_csv(std::fs::File::create(&rust_csv).unwrap(), &rows).unwrap();
-    let sc = sixdof::scenario::case("2").unwrap();
+    sixdof::sim::outputs::write_csv(std::fs::File::create(&rust_csv).unwrap(), &rows).unwrap();
+    let sc = sixdof::sim::scenario::case("2").unwrap();
     let lib = Simulation::new(&sc, &DataDir::default_for_cli())
         .unwrap()
         .run(|_| {})
         .unwrap();
-    sixdof::outputs::write_csv(std::fs::File::create(&lib_csv).unwrap(), &lib).unwrap();
+    sixdof::sim::outputs::write_csv(std::fs::File::create(&lib_csv).unwrap(), &lib).unwrap();
 
     let script = concat!(env!("CARGO_MANIFEST_DIR"), "/scripts/fmpy_check.py");
     let out = Command::new("python3")

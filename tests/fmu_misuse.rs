@@ -42,7 +42,7 @@ impl Raw {
     fn new() -> Self {
         let f = fmu();
         let so = f.import.archive_path().join("binaries/linux64/SixDof.so");
-        sixdof::fmu_master::install_log_collector();
+        sixdof::fmi2::master::install_log_collector();
         Raw {
             b: unsafe { Fmi2Binding::new(so) }.unwrap(),
             guid: CString::new(f.import.model_description().guid.clone()).unwrap(),

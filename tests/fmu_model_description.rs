@@ -8,7 +8,7 @@ use std::io::Read;
 
 #[test]
 fn checked_in_model_description_is_the_generated_one() {
-    let generated = sixdof::variables::model_description_xml();
+    let generated = sixdof::fmi2::variables::model_description_xml();
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/modelDescription/modelDescription.xml"
@@ -53,32 +53,32 @@ fn packaged_fmu_layout() {
             .iter()
             .filter(|n| n.starts_with("resources/cases/"))
             .count(),
-        sixdof::scenario::CASES.len()
+        sixdof::sim::scenario::CASES.len()
     );
     let mut md = String::new();
     zip.by_name("modelDescription.xml")
         .unwrap()
         .read_to_string(&mut md)
         .unwrap();
-    assert_eq!(md, sixdof::variables::model_description_xml());
+    assert_eq!(md, sixdof::fmi2::variables::model_description_xml());
 }
 
 #[test]
 fn the_fmi_crate_reads_the_model_description() {
     let md = fmu_common::fmu().import.model_description();
     assert_eq!(md.fmi_version, "2.0");
-    assert_eq!(md.guid, sixdof::variables::guid());
+    assert_eq!(md.guid, sixdof::fmi2::variables::guid());
     let cs = md.co_simulation.as_ref().unwrap();
     assert_eq!(cs.model_identifier, "SixDof");
     assert_eq!(
         md.model_variables.variables.len(),
-        sixdof::variables::variables().len()
+        sixdof::fmi2::variables::variables().len()
     );
     let de = md.default_experiment.as_ref().unwrap();
     assert_eq!((de.start_time(), de.stop_time()), (0.0, 28_800.0));
     assert_eq!(de.step_size(), Some(60.0));
     assert_eq!(
         md.model_structure.outputs.unknowns.len(),
-        sixdof::outputs::COLUMNS.len() - 1
+        sixdof::sim::outputs::COLUMNS.len() - 1
     );
 }

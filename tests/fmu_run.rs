@@ -5,10 +5,10 @@
 
 mod fmu_common;
 
-use sixdof::fmu_master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
-use sixdof::outputs::{Outputs, COLUMNS};
-use sixdof::scenario;
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::fmi2::master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
+use sixdof::sim::outputs::{Outputs, COLUMNS};
+use sixdof::sim::scenario;
+use sixdof::sim::simulation::{DataDir, Simulation};
 
 fn library_rows(case: &str) -> Vec<Outputs> {
     let sc = scenario::case(case).unwrap();

@@ -5,7 +5,7 @@ mod fmu_common;
 
 use fmi::fmi2::instance::{CoSimulation, Common};
 use fmu_common::{fmu, messages};
-use sixdof::scenario;
+use sixdof::sim::scenario;
 use std::ffi::CString;
 
 #[test]

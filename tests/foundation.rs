@@ -1,12 +1,12 @@
 //! Issue 2 acceptance tests: case 2 against the Kepler solution, attitude initialisation against
 //! the reference rows' t = 0 state.
 
-use sixdof::analytic::kepler_propagate;
-use sixdof::attitude::initial_attitude;
+use sixdof::frames::attitude::initial_attitude;
 use sixdof::math::{Quat, Vec3};
-use sixdof::refdata::{jeod, test_data_dir, RefRows};
-use sixdof::scenario::{self, IntegratorKind};
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::reference::analytic::kepler_propagate;
+use sixdof::reference::refdata::{jeod, test_data_dir, RefRows};
+use sixdof::sim::scenario::{self, IntegratorKind};
+use sixdof::sim::simulation::{DataDir, Simulation};
 use sixdof::verify::kepler_errors;
 
 fn run_case2(kind: IntegratorKind) -> (f64, f64) {

@@ -4,10 +4,10 @@
 //! `sixdof::verify::libration`, shared with `sixdof verify`.
 
 use sixdof::math::Vec3;
-use sixdof::outputs::Outputs;
-use sixdof::refdata::{jeod, test_data_dir, RefRows};
-use sixdof::scenario::{self, IntegratorKind, Scenario};
-use sixdof::simulation::{DataDir, Simulation};
+use sixdof::reference::refdata::{jeod, test_data_dir, RefRows};
+use sixdof::sim::outputs::Outputs;
+use sixdof::sim::scenario::{self, IntegratorKind, Scenario};
+use sixdof::sim::simulation::{DataDir, Simulation};
 use sixdof::verify::libration::{self, long_axis_angles};
 use sixdof::verify::reference_errors;
 
@@ -202,7 +202,7 @@ fn case_4_third_body_gm_choice_is_a_small_effect() {
     let sc = scenario::case("4").unwrap();
     let a = run(&sc);
     let mut eph = sc.clone();
-    eph.third_body.gm = sixdof::scenario::ThirdBodyGm::Ephemeris;
+    eph.third_body.gm = sixdof::sim::scenario::ThirdBodyGm::Ephemeris;
     let b = run(&eph);
     let dr = a
         .iter()

@@ -3,7 +3,7 @@
 //! Builds the cdylibs of the dynamics FMU and of the example controller
 //! (`cargo build --release --lib -p sixdof -p gnc-controller-fmu`) and writes
 //! `target/fmu/SixDof.fmu` and `target/fmu/GncController.fmu`. The model descriptions packaged
-//! are generated from the variable tables (`sixdof::variables`, `gnc_controller`); the
+//! are generated from the variable tables (`sixdof::fmi2::variables`, `gnc_controller`); the
 //! checked-in copies `modelDescription/modelDescription.xml` and
 //! `gnc-controller/modelDescription.xml` are compared with them (a warning here, a test
 //! failure in `cargo test`) and rewritten with `--update-model-description`.
@@ -56,7 +56,7 @@ fn run() -> Result<()> {
     let descriptions = [
         (
             root.join("modelDescription/modelDescription.xml"),
-            sixdof::variables::model_description_xml(),
+            sixdof::fmi2::variables::model_description_xml(),
         ),
         (
             root.join("gnc-controller/modelDescription.xml"),

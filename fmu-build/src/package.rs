@@ -42,7 +42,7 @@ impl PackageInputs {
     /// `resources/cases/`.
     pub fn sixdof(shared_library: PathBuf, root: &Path) -> Self {
         Self {
-            model_identifier: sixdof::variables::MODEL_IDENTIFIER,
+            model_identifier: sixdof::fmi2::variables::MODEL_IDENTIFIER,
             shared_library,
             resources: vec![
                 ResourceDir {
@@ -56,7 +56,7 @@ impl PackageInputs {
                     ext: Some("toml"),
                 },
             ],
-            model_description: sixdof::variables::model_description_xml(),
+            model_description: sixdof::fmi2::variables::model_description_xml(),
         }
     }
 }

@@ -4,10 +4,10 @@
 //! Every method returns `Ok(status)` or a [`Failure`] that says why; the export logs it
 //! through the master's logger callback, naming the function and the instance state.
 
-use crate::outputs::{Outputs, COLUMNS};
-use crate::scenario::{self, Scenario};
-use crate::simulation::{DataDir, ExternalInputs, Simulation, Snapshot};
-use crate::variables::{self, Access, Causality, Value, VarType, Variable};
+use crate::fmi2::variables::{self, Access, Causality, Value, VarType, Variable};
+use crate::sim::outputs::{Outputs, COLUMNS};
+use crate::sim::scenario::{self, Scenario};
+use crate::sim::simulation::{DataDir, ExternalInputs, Simulation, Snapshot};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -567,7 +567,7 @@ impl Instance {
         let sim = self.sim.as_mut().expect("StepComplete has a simulation");
         sim.inputs = inputs;
         self.outputs_cache = None;
-        let failed = |e: crate::simulation::SimError| {
+        let failed = |e: crate::sim::simulation::SimError| {
             Failure::error(format!("{f}: step from {ccp} s failed: {e}"))
         };
         if sim.is_adaptive() {

@@ -1,10 +1,19 @@
-//! FMI 2.0 Co-Simulation C API of the cdylib (`SixDof.so` in the FMU).
+//! The FMI 2.0 face of the simulation; it owns no physics.
+//!
+//! * [`instance`]: one FMU instance, the co-simulation state machine around a
+//!   [`crate::sim::simulation::Simulation`]; this module holds the C API of the cdylib
+//!   (`SixDof.so` in the FMU) that calls it.
+//! * [`variables`]: the FMI variable table and the generated `modelDescription.xml`.
+//! * [`master`]: a Rust FMI master that loads and drives packaged FMUs.
+//! * [`closed_loop`]: the master co-simulating `SixDof.fmu` with a controller FMU.
+//!
+//! May import [`crate::sim`] and everything below it; never [`crate::verify`].
 //!
 //! The exports come from the workspace's shared export layer (`fmi2-export`, also used by the
 //! controller FMU `GncController.fmu`): [`fmi2_export::export_fmi2!`] emits every `fmi2*`
 //! function for [`instance::Instance`], each checking its pointers, converting the C
 //! arguments, calling the safe [`instance::Instance`] method (which owns no physics: it drives
-//! a [`crate::simulation::Simulation`]) and logging any failure through the master's logger
+//! a [`crate::sim::simulation::Simulation`]) and logging any failure through the master's logger
 //! callback (naming the function, the value reference and the instance state). Every export
 //! runs under `catch_unwind`, so no panic crosses the C boundary: a panic is logged and
 //! returned as `fmi2Error`, with the instance in the error state.
@@ -19,7 +28,10 @@
 //! arrays of at least the stated length. NULL pointers are detected and reported; dangling ones
 //! cannot be.
 
+pub mod closed_loop;
 pub mod instance;
+pub mod master;
+pub mod variables;
 
 fmi2_export::export_fmi2!(instance::Instance);
 
@@ -27,7 +39,7 @@ fmi2_export::export_fmi2!(instance::Instance);
 mod tests {
     use super::instance::{Instance, LogSink, Phase};
     use super::*;
-    use crate::simulation::DataDir;
+    use crate::sim::simulation::DataDir;
     use fmi_sys::fmi2::fmi2Component;
     use std::sync::{Arc, Mutex};
 

@@ -4,8 +4,8 @@
 //! verification's integration-error checks.
 
 use crate::math::wrap_pi;
-use crate::outputs::{Outputs, COLUMNS};
-use crate::refdata::RefRows;
+use crate::reference::refdata::RefRows;
+use crate::sim::outputs::{Outputs, COLUMNS};
 
 /// Two rows match when their times differ by less than this, s.
 pub const TIME_MATCH_S: f64 = 1e-6;

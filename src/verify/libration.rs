@@ -3,11 +3,11 @@
 //! angles relative to LVLH, period and amplitude of a sampled signal, and the pitch libration
 //! with the eccentricity forcing of a near-circular orbit.
 
-use crate::analytic::{libration_periods, orbital_period};
-use crate::attitude::t_j2000_to_lvlh;
+use crate::frames::attitude::t_j2000_to_lvlh;
 use crate::math::{Quat, Vec3};
-use crate::outputs::Outputs;
-use crate::scenario::Scenario;
+use crate::reference::analytic::{libration_periods, orbital_period};
+use crate::sim::outputs::Outputs;
+use crate::sim::scenario::Scenario;
 
 /// In-plane and out-of-plane angles of the long (X) body axis relative to LVLH: the in-plane
 /// angle from the LVLH X axis toward Z (the pitch of the roll-pitch-yaw sequence when

@@ -8,7 +8,7 @@
 #[path = "../../fmu-build/src/package.rs"]
 mod package;
 
-use sixdof::fmu_master::{self, Fmu, LoggedMessage};
+use sixdof::fmi2::master::{self, Fmu, LoggedMessage};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -95,7 +95,7 @@ pub fn fmu() -> &'static Fmu {
 
 /// Messages the FMU logged for the instance `name` so far.
 pub fn messages(name: &str) -> Vec<LoggedMessage> {
-    fmu_master::take_messages(name)
+    master::take_messages(name)
 }
 
 /// Asserts that exactly one error-level message containing all `parts` was logged.

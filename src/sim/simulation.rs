@@ -6,26 +6,26 @@
 //! one integration step, the applied loads over one step) are computed once into a
 //! [`StepContext`] at the start of each step and reused by every derivative call of that step.
 
-use crate::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
-use crate::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
-use crate::drag::{drag_acceleration, reference_wind_j2000};
-use crate::dynamics::{
+use crate::environment::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
+use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
+use crate::environment::ephemeris::Ephemeris;
+use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
+use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
+use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
+use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
+use crate::frames::geodetic::fixed_to_geodetic;
+use crate::frames::time::TimeModel;
+use crate::math::{Mat3, Quat, Vec3};
+use crate::sim::dynamics::{
     inertia_matrix, point_mass_gravity, semi_major_axis, state_derivative, BodyState, Loads,
     MassProperties, StateVec, STATE_LEN,
 };
-use crate::ephemeris::Ephemeris;
-use crate::geodetic::fixed_to_geodetic;
-use crate::gravity::{GravityField, SphericalHarmonicGravity};
-use crate::integrator::{rk4_step, BulirschStoer};
-use crate::math::{Mat3, Quat, Vec3};
-use crate::outputs::Outputs;
-use crate::rnp::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
-use crate::scenario::{
+use crate::sim::integrator::{rk4_step, BulirschStoer};
+use crate::sim::outputs::Outputs;
+use crate::sim::scenario::{
     AtmosphereModelKind, GravityModelKind, IntegratorKind, LoadFrame, LoadKind, Scenario,
     ScenarioError, Scheduling, ThirdBodyGm,
 };
-use crate::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
-use crate::time::TimeModel;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -958,12 +958,12 @@ impl Models {
             torque += match (gradient_fixed, &earth) {
                 (Some(g), Some(e)) => {
                     let tb_f = t_body * e.t_j2000_to_fixed.transpose();
-                    crate::gravity_torque::tensor_torque(
+                    crate::environment::gravity_torque::tensor_torque(
                         &(tb_f * g * tb_f.transpose()),
                         &self.mp.inertia_kg_m2,
                     )
                 }
-                _ => crate::gravity_torque::spherical_earth_torque(
+                _ => crate::environment::gravity_torque::spherical_earth_torque(
                     &(t_body * r),
                     self.mu,
                     &self.mp.inertia_kg_m2,
@@ -986,7 +986,7 @@ mod tests {
     #[test]
     fn altitude_above_the_atmosphere_model_is_reported_once() {
         // 6B's vehicle and atmosphere on an orbit reaching ~3 000 km, above MET's 2 500 km.
-        let mut sc = crate::scenario::case("6B").unwrap();
+        let mut sc = crate::sim::scenario::case("6B").unwrap();
         sc.orbit.velocity_j2000_m_s = [140.0, -8_100.0, 1_570.0];
         sc.run.duration_s = 3_600.0;
         let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
@@ -1005,7 +1005,7 @@ mod tests {
     fn below_the_atmosphere_model_is_an_error_in_both_schedulings() {
         // 80 km altitude, under MET's 90 km floor: never flown without drag.
         for scheduling in [Scheduling::Reference, Scheduling::Continuous] {
-            let mut sc = crate::scenario::case("6B").unwrap();
+            let mut sc = crate::sim::scenario::case("6B").unwrap();
             sc.earth.scheduling = scheduling;
             sc.orbit.position_j2000_m = [6_458_137.0, 0.0, 0.0];
             sc.orbit.velocity_j2000_m_s = [0.0, 7_850.0, 0.0];
@@ -1019,7 +1019,7 @@ mod tests {
 
     #[test]
     fn unavailable_model_is_named() {
-        let mut sc = crate::scenario::case("2").unwrap();
+        let mut sc = crate::sim::scenario::case("2").unwrap();
         sc.earth.polar_motion = true;
         let err = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap_err();
         assert!(err.to_string().contains("model 'polar motion"), "{err}");
@@ -1027,7 +1027,7 @@ mod tests {
 
     #[test]
     fn missing_data_file_names_the_file() {
-        let sc = crate::scenario::case("3B").unwrap();
+        let sc = crate::sim::scenario::case("3B").unwrap();
         let err = Simulation::new(&sc, &DataDir(PathBuf::from("/nonexistent"))).unwrap_err();
         assert!(
             err.to_string().contains("/nonexistent/earth_GEMT1.gfc"),
@@ -1037,7 +1037,7 @@ mod tests {
 
     /// Gravity-gradient torque of FULL at t = 0 with the given gradient degree and order.
     fn full_torque(gradient: (usize, usize)) -> Vec3 {
-        let mut sc = crate::scenario::case("FULL").unwrap();
+        let mut sc = crate::sim::scenario::case("FULL").unwrap();
         (sc.gravity.gradient_degree, sc.gravity.gradient_order) = gradient;
         let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
         let ctx = sim.step_context(0.0).unwrap();
@@ -1051,10 +1051,10 @@ mod tests {
     #[test]
     fn gravity_gradient_tensor_follows_the_gradient_degree() {
         // Degree 0 (FULL's setting, the reference's default): the central field's torque.
-        let sc = crate::scenario::case("FULL").unwrap();
+        let sc = crate::sim::scenario::case("FULL").unwrap();
         let sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
         let st = sim.state();
-        let central = crate::gravity_torque::spherical_earth_torque(
+        let central = crate::environment::gravity_torque::spherical_earth_torque(
             &(st.t_j2000_to_body() * st.r_j2000_m),
             sc.earth.mu_m3_s2,
             &sim.mass_properties().inertia_kg_m2,
@@ -1082,7 +1082,7 @@ mod tests {
 
     #[test]
     fn outputs_do_not_change_the_run() {
-        let sc = crate::scenario::case("FULL").unwrap();
+        let sc = crate::sim::scenario::case("FULL").unwrap();
         let mut a = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
         let mut b = a.clone();
         for k in 1..=64 {

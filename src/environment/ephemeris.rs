@@ -35,7 +35,7 @@
 //!
 //! # Time argument: TT passed as TDB
 //!
-//! The ephemeris argument is TDB; the simulation passes TT ([`crate::time::TimeModel::tdb_j2000_s`]).
+//! The ephemeris argument is TDB; the simulation passes TT ([`crate::frames::time::TimeModel::tdb_j2000_s`]).
 //! TDB − TT ≈ 1.657 ms·sin g + 0.014 ms·sin 2g (g the Earth's mean anomaly). Evaluating at TT
 //! instead of TDB shifts the returned positions by the body's geocentric velocity times that
 //! offset. Measured with this reader (test `tt_as_tdb_effect`, 2 000 epochs 1990–2060): at
@@ -53,8 +53,8 @@
 //! `tests/data/ephemeris_jplephem_de405.csv`, `scripts/check_ephemeris_jplephem.py`).
 //! [`Ephemeris::geocentric_sun_moon_j2000`] takes ≈ 0.3 µs and does not allocate.
 
+use crate::frames::time::{JD_J2000, SECONDS_PER_DAY};
 use crate::math::Vec3;
-use crate::time::{JD_J2000, SECONDS_PER_DAY};
 use std::path::Path;
 
 const MAGIC: [u8; 8] = *b"SXDEPH\x00\x01";
@@ -598,7 +598,7 @@ impl Ephemeris {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::time::CalendarDate;
+    use crate::frames::time::CalendarDate;
 
     const DE405: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/de405_1990_2060.bin");
     const DE421: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/data/de421_1990_2050.bin");
@@ -836,22 +836,26 @@ mod tests {
             let tdb = e.geocentric_sun_moon_j2000(t + tdb_minus_tt_s(t)).unwrap();
             let ds = (tt.sun_pos_m - tdb.sun_pos_m).norm();
             let dm = (tt.moon_pos_m - tdb.moon_pos_m).norm();
-            let das =
-                (crate::third_body::third_body_accel(&r_sat, &tt.sun_pos_m, e.gm_sun_m3_s2())
-                    - crate::third_body::third_body_accel(
-                        &r_sat,
-                        &tdb.sun_pos_m,
-                        e.gm_sun_m3_s2(),
-                    ))
-                .norm();
-            let dam =
-                (crate::third_body::third_body_accel(&r_sat, &tt.moon_pos_m, e.gm_moon_m3_s2())
-                    - crate::third_body::third_body_accel(
-                        &r_sat,
-                        &tdb.moon_pos_m,
-                        e.gm_moon_m3_s2(),
-                    ))
-                .norm();
+            let das = (crate::environment::third_body::third_body_accel(
+                &r_sat,
+                &tt.sun_pos_m,
+                e.gm_sun_m3_s2(),
+            ) - crate::environment::third_body::third_body_accel(
+                &r_sat,
+                &tdb.sun_pos_m,
+                e.gm_sun_m3_s2(),
+            ))
+            .norm();
+            let dam = (crate::environment::third_body::third_body_accel(
+                &r_sat,
+                &tt.moon_pos_m,
+                e.gm_moon_m3_s2(),
+            ) - crate::environment::third_body::third_body_accel(
+                &r_sat,
+                &tdb.moon_pos_m,
+                e.gm_moon_m3_s2(),
+            ))
+            .norm();
             worst = (
                 worst.0.max(ds),
                 worst.1.max(dm),

@@ -5,6 +5,10 @@
 //! [`verify_case`] runs one case (through the packaged FMU with the Rust master, or in-process)
 //! and collects [`Check`]s and the difference series the report plots; [`print_table`] prints
 //! the criteria table; [`report::write_report`] writes the HTML report.
+//!
+//! The top layer of the library: may import every layer below it, [`crate::fmi2`] included (it
+//! runs cases through the packaged FMU with the Rust master); nothing imports it but the CLI and
+//! the tests.
 
 pub mod compare;
 pub mod fmu;
@@ -12,13 +16,13 @@ pub mod libration;
 pub mod plots;
 pub mod report;
 
-use crate::analytic::kepler_propagate;
-use crate::attitude::{t_j2000_to_lvlh, transform_to_euler};
+use crate::frames::attitude::{t_j2000_to_lvlh, transform_to_euler};
 use crate::math::{rotation_angle_between, Mat3, Quat, Vec3};
-use crate::outputs::Outputs;
-use crate::refdata::{jeod, RefRows};
-use crate::scenario::{self, AtmosphereModelKind, IntegratorKind, Scenario, Scheduling};
-use crate::simulation::{DataDir, SimError, Simulation};
+use crate::reference::analytic::kepler_propagate;
+use crate::reference::refdata::{jeod, RefRows};
+use crate::sim::outputs::Outputs;
+use crate::sim::scenario::{self, AtmosphereModelKind, IntegratorKind, Scenario, Scheduling};
+use crate::sim::simulation::{DataDir, SimError, Simulation};
 use compare::{max_norm, vector_differences};
 use std::io::Write;
 use std::path::PathBuf;
@@ -200,11 +204,11 @@ pub struct CaseResult {
 /// How the cases are run.
 #[derive(Clone)]
 pub enum Runner {
-    /// Through this packaged FMU with the Rust master ([`crate::fmu_master`]), unpacked once
+    /// Through this packaged FMU with the Rust master ([`crate::fmi2::master`]), unpacked once
     /// for every run of the verification.
     Fmu {
         path: PathBuf,
-        fmu: std::sync::Arc<crate::fmu_master::Fmu>,
+        fmu: std::sync::Arc<crate::fmi2::master::Fmu>,
     },
     /// In-process with the library (tests of the verification machinery itself).
     Library,
@@ -252,7 +256,7 @@ pub fn rotation_state_difference(a: &[Outputs], b: &[Outputs]) -> (f64, f64) {
 pub fn kepler_errors(rows: &[Outputs], mu: f64) -> (f64, f64) {
     let r0 = Vec3::from(rows[0].r_j2000_m);
     let v0 = Vec3::from(rows[0].v_j2000_m_s);
-    let a0 = crate::dynamics::semi_major_axis(&r0, &v0, mu);
+    let a0 = crate::sim::dynamics::semi_major_axis(&r0, &v0, mu);
     let [position, ..] = kepler_series(rows, mu);
     let mut dr: f64 = 0.0;
     let mut da: f64 = 0.0;
@@ -293,7 +297,7 @@ pub struct RowErrors {
 pub fn reference_errors(
     rows: &[Outputs],
     reference: &RefRows,
-) -> Result<RowErrors, crate::refdata::RefDataError> {
+) -> Result<RowErrors, crate::reference::refdata::RefDataError> {
     let times = reference.times()?;
     let mut e = RowErrors::default();
     for (i, &t) in times.iter().enumerate() {
@@ -335,13 +339,13 @@ fn max(v: &[f64]) -> f64 {
 
 /// Reference file of a case, if the project holds one.
 pub fn reference_file(case: &str) -> Option<std::path::PathBuf> {
-    let p = crate::refdata::test_data_dir().join(format!("RUN_{case}_state_rows.csv"));
+    let p = crate::reference::refdata::test_data_dir().join(format!("RUN_{case}_state_rows.csv"));
     p.exists().then_some(p)
 }
 
 /// Earth-orientation reference rows of a case, if the project holds them.
 pub fn rnp_reference_file(case: &str) -> Option<std::path::PathBuf> {
-    let p = crate::refdata::test_data_dir().join(format!("RUN_{case}_rnp_rows.csv"));
+    let p = crate::reference::refdata::test_data_dir().join(format!("RUN_{case}_rnp_rows.csv"));
     p.exists().then_some(p)
 }
 
@@ -415,7 +419,7 @@ impl VerifyOptions {
         match &self.runner {
             Runner::Library => Ok(Simulation::new(sc, &self.data)?.run(|_| {})?),
             Runner::Fmu { fmu, .. } => {
-                use crate::fmu_master::{run_case_with_fmu, FmuRunOptions, ScenarioSource};
+                use crate::fmi2::master::{run_case_with_fmu, FmuRunOptions, ScenarioSource};
                 let opts = FmuRunOptions::default();
                 match case_id {
                     Some(id) => run_case_with_fmu(fmu, &ScenarioSource::Case(id.into()), &opts),
@@ -804,9 +808,9 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
 fn constants_checks(res: &mut CaseResult, sc: &Scenario) {
     let ours = [
         sc.earth.mu_m3_s2,
-        crate::geodetic::WGS84.a_m,
-        crate::geodetic::WGS84.f,
-        crate::rnp::EARTH_ROTATION_RATE_RAD_S,
+        crate::frames::geodetic::WGS84.a_m,
+        crate::frames::geodetic::WGS84.f,
+        crate::frames::earth_orientation::EARTH_ROTATION_RATE_RAD_S,
     ];
     for ((name, book, unit), v) in BOOK_CONSTANTS.iter().zip(ours) {
         res.constants.push((name.to_string(), v, unit));
@@ -835,7 +839,7 @@ fn rows_checks(
     rows: &[Outputs],
     reference: &RefRows,
     p: &mut Pusher,
-) -> Result<Vec<QuantityDiff>, crate::refdata::RefDataError> {
+) -> Result<Vec<QuantityDiff>, crate::reference::refdata::RefDataError> {
     let e = reference_errors(rows, reference)?;
     let known = is_harmonics_case(sc).then_some(GGM05C_NOTE);
     let n_ref = reference.rows.len();
@@ -952,7 +956,7 @@ fn rnp_checks(
     rnp: &RefRows,
     path: &std::path::Path,
     p: &mut Pusher,
-) -> Result<Option<TimedDiffs>, crate::refdata::RefDataError> {
+) -> Result<Option<TimedDiffs>, crate::reference::refdata::RefDataError> {
     let times = rnp.times()?;
     let gast = rnp.column("earth.rnp.RJ2000.theta_gast")?;
     let mut dg: f64 = 0.0;
@@ -1107,7 +1111,7 @@ fn conservation_checks(id: &str, sc: &Scenario, rows: &[Outputs], p: &mut Pusher
         let v = Vec3::from(o.v_j2000_m_s);
         (v.norm_squared() / 2.0 - mu / r.norm(), r.cross(&v))
     };
-    let inertia = crate::dynamics::inertia_matrix(&sc.vehicle.inertia_kg_m2);
+    let inertia = crate::sim::dynamics::inertia_matrix(&sc.vehicle.inertia_kg_m2);
     let rot = |o: &Outputs| {
         let w = Vec3::from(o.w_body_rad_s);
         let h_body = inertia * w;
@@ -1338,9 +1342,9 @@ pub fn write_constants_csv<W: Write>(mut w: W, sc: &Scenario) -> std::io::Result
             w,
             "{t:?},{:?},{:?},{:?},{:?}",
             sc.earth.mu_m3_s2,
-            crate::geodetic::WGS84.a_m,
-            crate::geodetic::WGS84.f,
-            crate::rnp::EARTH_ROTATION_RATE_RAD_S
+            crate::frames::geodetic::WGS84.a_m,
+            crate::frames::geodetic::WGS84.f,
+            crate::frames::earth_orientation::EARTH_ROTATION_RATE_RAD_S
         )?;
     }
     Ok(())

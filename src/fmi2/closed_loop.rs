@@ -20,7 +20,7 @@
 //! [`ClosedLoopRow`] is one logged communication point; [`write_csv`]/[`read_csv`] use the
 //! column names of the FMUs; [`Summary`] has the settling time, steady error and torque peak.
 
-use crate::fmu_master::{
+use crate::fmi2::master::{
     check, initialize_dynamics, take_messages, unique_instance_name, Fmu, ScenarioSource,
 };
 use anyhow::{bail, Context, Result};
@@ -45,9 +45,9 @@ pub const MEASUREMENT_NAMES: [&str; 13] = [
 ];
 /// The controller's commands = the dynamics' torque inputs (its variable table's names).
 pub const TORQUE_NAMES: [&str; 3] = [
-    crate::variables::INPUT_NAMES[3].0,
-    crate::variables::INPUT_NAMES[4].0,
-    crate::variables::INPUT_NAMES[5].0,
+    crate::fmi2::variables::INPUT_NAMES[3].0,
+    crate::fmi2::variables::INPUT_NAMES[4].0,
+    crate::fmi2::variables::INPUT_NAMES[5].0,
 ];
 
 /// A controller parameter value set by the master.
@@ -379,7 +379,10 @@ mod tests {
 
     #[test]
     fn measurements_are_dynamics_output_columns() {
-        let names: Vec<&str> = crate::outputs::COLUMNS.iter().map(|c| c.name).collect();
+        let names: Vec<&str> = crate::sim::outputs::COLUMNS
+            .iter()
+            .map(|c| c.name)
+            .collect();
         for m in MEASUREMENT_NAMES {
             assert!(names.contains(&m), "{m} is not an output column");
         }

@@ -71,7 +71,7 @@ pub struct GravityField {
 }
 
 /// The GEM-T1 field shipped in `data/earth_GEMT1.gfc` (36×36), embedded at compile time.
-pub const GEMT1_GFC: &str = include_str!("../../data/earth_GEMT1.gfc");
+pub const GEMT1_GFC: &str = include_str!("../../../data/earth_GEMT1.gfc");
 
 fn parse_f64(tok: &str) -> Option<f64> {
     let v: f64 = if tok.contains(['D', 'd']) {

@@ -34,7 +34,7 @@ use super::*;
 
 const GM_HEADER_GEMT1: f64 = 3.98600436e14;
 
-use crate::refdata::RefRows as Table;
+use crate::reference::refdata::RefRows as Table;
 
 /// Per row of `state` whose time is also in the Earth-orientation file: (time, |a − a_ref|,
 /// |a_ref|), J2000, where a = Tᵀ·a_fixed(T·r) from the evaluator.

@@ -2,7 +2,7 @@
 //! Gragg–Bulirsch–Stoer extrapolation method with error control for reference-grade runs and
 //! integration-error estimates.
 
-use crate::dynamics::StateVec;
+use crate::sim::dynamics::StateVec;
 
 /// One classical RK4 step of size `h` from (t, y).
 pub fn rk4_step<F: FnMut(f64, &StateVec) -> StateVec>(

@@ -13,7 +13,7 @@ use crate::math::Vec3;
 
 /// Earth rotation rate used for the co-rotating atmosphere, rad/s (the Earth-orientation
 /// model's constant).
-pub use crate::rnp::EARTH_ROTATION_RATE_RAD_S as EARTH_ROTATION_RATE;
+pub use crate::frames::earth_orientation::EARTH_ROTATION_RATE_RAD_S as EARTH_ROTATION_RATE;
 
 /// Ballistic properties of a vehicle.
 #[derive(Debug, Clone, Copy, PartialEq)]

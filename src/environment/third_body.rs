@@ -18,7 +18,7 @@
 //!
 //! # Gravitational parameters
 //!
-//! [`crate::ephemeris::Ephemeris::gm_sun_m3_s2`] and `gm_moon_m3_s2` give the values consistent
+//! [`crate::environment::ephemeris::Ephemeris::gm_sun_m3_s2`] and `gm_moon_m3_s2` give the values consistent
 //! with the ephemeris (DE405: 1.32712440018e20 and 4.90280058e12 m³/s²). The reference
 //! simulation (JEOD) takes μ from its gravity-body data instead; those values are recorded here
 //! as [`JEOD_GM_SUN_M3_S2`] and [`JEOD_GM_MOON_M3_S2`]. The difference is 1.4e-10 (Sun) and

@@ -37,9 +37,9 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 use super::AtmosphereError;
-use crate::geodetic::Geodetic;
+use crate::frames::geodetic::Geodetic;
+use crate::frames::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
 use crate::math::{floor_f64, wrap_pi};
-use crate::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
 
 /// Lowest altitude of the model, m.
 pub const MET_MIN_ALTITUDE_M: f64 = 90_000.0;
@@ -234,7 +234,7 @@ impl MetModel {
     }
 
     /// Evaluate MET at UTC `utc_j2000_s` (seconds since J2000 in the UTC scale, as
-    /// [`crate::time::TimeModel::utc_j2000_s`]) and geodetic latitude/longitude (rad, east
+    /// [`crate::frames::time::TimeModel::utc_j2000_s`]) and geodetic latitude/longitude (rad, east
     /// positive) and altitude (m). Allocation-free.
     pub fn evaluate(
         &self,
@@ -833,7 +833,7 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::time::CalendarDate;
+    use crate::frames::time::CalendarDate;
 
     /// The report's sample input (§4.3): 1969-01-20 19:11 UTC, 45° N, 120° W, 350 km,
     /// F10.7 136, mean 155, ap 9.

@@ -4,8 +4,8 @@
 //! what makes the case. Unknown keys are errors (`deny_unknown_fields`): a misspelt model switch
 //! must never silently run a different scenario.
 
-use crate::attitude::{EulerAngles, EulerSequence, InitialRate};
-use crate::time::CalendarDate;
+use crate::frames::attitude::{EulerAngles, EulerSequence, InitialRate};
+use crate::frames::time::CalendarDate;
 use serde::{Deserialize, Serialize};
 
 /// Point-mass μ of the Earth measured from the reference rows (|a|·r² constant to 11 digits).
@@ -539,7 +539,7 @@ impl Scenario {
                     self.vehicle.mass_kg
                 )));
             }
-            let i = crate::dynamics::inertia_matrix(&self.vehicle.inertia_kg_m2);
+            let i = crate::sim::dynamics::inertia_matrix(&self.vehicle.inertia_kg_m2);
             if (i - i.transpose()).abs().max() > 1e-9 * i.abs().max() {
                 return Err(bad("vehicle.inertia_kg_m2 is not symmetric".into()));
             }
@@ -624,36 +624,36 @@ impl Scenario {
 
 /// The embedded case library: (id, TOML text).
 pub const CASES: &[(&str, &str)] = &[
-    ("1", include_str!("../cases/1.toml")),
-    ("2", include_str!("../cases/2.toml")),
-    ("3A", include_str!("../cases/3A.toml")),
-    ("3B", include_str!("../cases/3B.toml")),
-    ("4", include_str!("../cases/4.toml")),
-    ("5A", include_str!("../cases/5A.toml")),
-    ("5B", include_str!("../cases/5B.toml")),
-    ("5C", include_str!("../cases/5C.toml")),
-    ("6A", include_str!("../cases/6A.toml")),
-    ("6B", include_str!("../cases/6B.toml")),
-    ("6C", include_str!("../cases/6C.toml")),
-    ("6D", include_str!("../cases/6D.toml")),
-    ("7A", include_str!("../cases/7A.toml")),
-    ("7B", include_str!("../cases/7B.toml")),
-    ("7C", include_str!("../cases/7C.toml")),
-    ("7D", include_str!("../cases/7D.toml")),
-    ("8A", include_str!("../cases/8A.toml")),
-    ("8B", include_str!("../cases/8B.toml")),
-    ("8A-station", include_str!("../cases/8A-station.toml")),
-    ("8B-station", include_str!("../cases/8B-station.toml")),
-    ("9A", include_str!("../cases/9A.toml")),
-    ("9B", include_str!("../cases/9B.toml")),
-    ("9C", include_str!("../cases/9C.toml")),
-    ("9D", include_str!("../cases/9D.toml")),
-    ("10A", include_str!("../cases/10A.toml")),
-    ("10B", include_str!("../cases/10B.toml")),
-    ("10C", include_str!("../cases/10C.toml")),
-    ("10D", include_str!("../cases/10D.toml")),
-    ("FULL", include_str!("../cases/FULL.toml")),
-    ("closed-loop", include_str!("../cases/closed-loop.toml")),
+    ("1", include_str!("../../cases/1.toml")),
+    ("2", include_str!("../../cases/2.toml")),
+    ("3A", include_str!("../../cases/3A.toml")),
+    ("3B", include_str!("../../cases/3B.toml")),
+    ("4", include_str!("../../cases/4.toml")),
+    ("5A", include_str!("../../cases/5A.toml")),
+    ("5B", include_str!("../../cases/5B.toml")),
+    ("5C", include_str!("../../cases/5C.toml")),
+    ("6A", include_str!("../../cases/6A.toml")),
+    ("6B", include_str!("../../cases/6B.toml")),
+    ("6C", include_str!("../../cases/6C.toml")),
+    ("6D", include_str!("../../cases/6D.toml")),
+    ("7A", include_str!("../../cases/7A.toml")),
+    ("7B", include_str!("../../cases/7B.toml")),
+    ("7C", include_str!("../../cases/7C.toml")),
+    ("7D", include_str!("../../cases/7D.toml")),
+    ("8A", include_str!("../../cases/8A.toml")),
+    ("8B", include_str!("../../cases/8B.toml")),
+    ("8A-station", include_str!("../../cases/8A-station.toml")),
+    ("8B-station", include_str!("../../cases/8B-station.toml")),
+    ("9A", include_str!("../../cases/9A.toml")),
+    ("9B", include_str!("../../cases/9B.toml")),
+    ("9C", include_str!("../../cases/9C.toml")),
+    ("9D", include_str!("../../cases/9D.toml")),
+    ("10A", include_str!("../../cases/10A.toml")),
+    ("10B", include_str!("../../cases/10B.toml")),
+    ("10C", include_str!("../../cases/10C.toml")),
+    ("10D", include_str!("../../cases/10D.toml")),
+    ("FULL", include_str!("../../cases/FULL.toml")),
+    ("closed-loop", include_str!("../../cases/closed-loop.toml")),
 ];
 
 /// Look up an embedded case by id (case-insensitive).

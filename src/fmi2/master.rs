@@ -13,8 +13,8 @@
 //! logger callback); [`install_log_collector`] keeps them per instance name so errors can say
 //! why the FMU refused a call.
 
-use crate::outputs::{Outputs, COLUMNS};
-use crate::scenario::{self, LoadFrame, LoadKind, Scenario};
+use crate::sim::outputs::{Outputs, COLUMNS};
+use crate::sim::scenario::{self, LoadFrame, LoadKind, Scenario};
 use anyhow::{anyhow, bail, Result};
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
@@ -174,7 +174,7 @@ impl Fmu {
 
     /// Value references of the 9 inputs, in `ExternalInputs` order.
     pub fn input_vrs(&self) -> Result<Vec<u32>> {
-        crate::variables::INPUT_NAMES
+        crate::fmi2::variables::INPUT_NAMES
             .iter()
             .map(|(n, _, _)| self.vr(n))
             .collect()
@@ -328,7 +328,7 @@ pub fn initialize_dynamics(
 }
 
 /// Runs a scenario through the FMU at `fmu_path` and returns one row per output interval
-/// (t = 0 and the final time included), as [`crate::simulation::Simulation::run`] does.
+/// (t = 0 and the final time included), as [`crate::sim::simulation::Simulation::run`] does.
 pub fn run_case_through_fmu(
     fmu_path: &Path,
     source: &ScenarioSource,

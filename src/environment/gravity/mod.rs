@@ -34,4 +34,4 @@ pub use harmonics::{GravityError, GravitySample, SphericalHarmonicGravity};
 pub use icgem::{CoefficientErrors, GfcError, GravityField, TideSystem, GEMT1_GFC};
 
 /// GM the reference used for the Earth, point mass and harmonics alike (see the module docs).
-pub const REFERENCE_GM_M3_S2: f64 = crate::scenario::MU_EARTH_REFERENCE;
+pub const REFERENCE_GM_M3_S2: f64 = crate::sim::scenario::MU_EARTH_REFERENCE;

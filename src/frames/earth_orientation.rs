@@ -35,7 +35,7 @@
 //!   Almanac's 18.697374558 h gives 3.3e-10; 0.7790572733 d gives 1.8e-11.
 //!   That last residual is the reference's own time arithmetic: it carries UT1 as a single-f64
 //!   truncated Julian date (ulp ≈ 1.6e-7 s). Replaying that arithmetic reproduces its GAST to
-//!   6e-12; we keep exact seconds since J2000 instead (see [`crate::time`]).
+//!   6e-12; we keep exact seconds since J2000 instead (see [`crate::frames::time`]).
 //! * GAST = GMST + equation of the equinoxes, reduced to [0, 2π).
 //!
 //! # Scheduling
@@ -46,8 +46,8 @@
 //! [`RnpMode::ReferenceCompatible`] reproduces that; [`RnpMode::Continuous`] evaluates everything
 //! at the requested time.
 
+use crate::frames::time::{julian_centuries, TimeModel, SECONDS_PER_DAY};
 use crate::math::{floor_f64, rot_x, rot_y, rot_z, Mat3, Vec3};
-use crate::time::{julian_centuries, TimeModel, SECONDS_PER_DAY};
 use std::f64::consts::TAU;
 use std::sync::OnceLock;
 
@@ -163,7 +163,7 @@ pub fn parse_nutation_table(text: &str) -> Result<Vec<NutationTerm>, NutationTab
 pub fn iau1980_terms() -> &'static [NutationTerm] {
     static TERMS: OnceLock<Vec<NutationTerm>> = OnceLock::new();
     TERMS.get_or_init(|| {
-        parse_nutation_table(include_str!("../data/iau1980_nutation.csv"))
+        parse_nutation_table(include_str!("../../data/iau1980_nutation.csv"))
             .unwrap_or_else(|e| panic!("embedded data/iau1980_nutation.csv: {e}"))
     })
 }
@@ -504,7 +504,7 @@ mod tests {
 
     const TOL: f64 = 1e-10;
 
-    use crate::refdata::RefRows as Rows;
+    use crate::reference::refdata::RefRows as Rows;
 
     fn nesc_time() -> TimeModel {
         TimeModel::nesc()

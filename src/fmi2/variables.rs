@@ -2,10 +2,10 @@
 //! variability, types, units, descriptions and start values, and the generator of
 //! `modelDescription.xml`.
 //!
-//! * Outputs are the columns of [`crate::outputs::COLUMNS`] (all but `time`, which FMI has
+//! * Outputs are the columns of [`crate::sim::outputs::COLUMNS`] (all but `time`, which FMI has
 //!   natively), with the same names, units and descriptions; value reference
 //!   `OUTPUT_VR_BASE + column index`.
-//! * Inputs are the external loads of [`crate::simulation::ExternalInputs`] (body force, body
+//! * Inputs are the external loads of [`crate::sim::simulation::ExternalInputs`] (body force, body
 //!   torque, J2000 force; through the CoM, held constant over each `fmi2DoStep`).
 //! * Parameters select the scenario (`case` or `scenarioFile`) and override its main values
 //!   when set before the end of initialization. A scenario-value parameter that was never set
@@ -17,8 +17,8 @@
 //! Regenerate the checked-in `modelDescription/modelDescription.xml` with
 //! `cargo run --release -p fmu-build` (or `cargo run -p fmu-build -- --model-description-only`).
 
-use crate::outputs::COLUMNS;
-use crate::scenario::{self, GravityModelKind, Scenario};
+use crate::sim::outputs::COLUMNS;
+use crate::sim::scenario::{self, GravityModelKind, Scenario};
 use fmi2_export::xml;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;

@@ -8,10 +8,10 @@
 //! position and UTC.
 
 use super::{Atmosphere, MetModel, SolarActivityLevel, SolarPositionModel};
-use crate::drag::{density_from_drag, relative_velocity, EARTH_ROTATION_RATE};
-use crate::geodetic::fixed_to_geodetic;
+use crate::environment::drag::{density_from_drag, relative_velocity, EARTH_ROTATION_RATE};
+use crate::frames::geodetic::fixed_to_geodetic;
+use crate::frames::time::CalendarDate;
 use crate::math::{Mat3, Vec3};
-use crate::time::CalendarDate;
 
 const MASS: f64 = 1.0;
 const CD: f64 = 0.02;
@@ -19,7 +19,7 @@ const AREA: f64 = 1.0;
 /// Reference integration step, s (the atmosphere is refreshed once per step).
 const DT: f64 = 0.03125;
 
-use crate::refdata::RefRows as Rows;
+use crate::reference::refdata::RefRows as Rows;
 
 /// One reference row compared with MET.
 struct Comparison {

@@ -1,0 +1,15 @@
+//! Frames and time: how coordinates and instants are expressed.
+//!
+//! * [`time`]: time scales (UTC, TAI, TT, TDB, UT1) and calendar dates.
+//! * [`earth_orientation`]: J2000 ↔ Earth-fixed (precession, nutation, sidereal rotation,
+//!   polar motion) with the reference's scheduling.
+//! * [`geodetic`]: Earth-fixed Cartesian ↔ geodetic coordinates on an ellipsoid.
+//! * [`attitude`]: LVLH frame, Euler sequences, attitude initialisation.
+//!
+//! The Moon's orientation belongs here too. May import [`crate::math`] and [`crate::reference`]
+//! (the latter in tests); never the environment models, the simulation, FMI or `verify`.
+
+pub mod attitude;
+pub mod earth_orientation;
+pub mod geodetic;
+pub mod time;
