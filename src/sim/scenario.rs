@@ -4,12 +4,10 @@
 //! what makes the case. Unknown keys are errors (`deny_unknown_fields`): a misspelt model switch
 //! must never silently run a different scenario.
 
+use crate::environment::gravity::REFERENCE_GM_M3_S2;
 use crate::frames::attitude::{EulerAngles, EulerSequence, InitialRate};
 use crate::frames::time::CalendarDate;
 use serde::{Deserialize, Serialize};
-
-/// Point-mass μ of the Earth measured from the reference rows (|a|·r² constant to 11 digits).
-pub const MU_EARTH_REFERENCE: f64 = 3.986004415e14;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -151,7 +149,7 @@ pub struct EarthSpec {
 impl Default for EarthSpec {
     fn default() -> Self {
         Self {
-            mu_m3_s2: MU_EARTH_REFERENCE,
+            mu_m3_s2: REFERENCE_GM_M3_S2,
             scheduling: Scheduling::Reference,
             rnp_interval_s: 60.0,
             polar_motion: false,

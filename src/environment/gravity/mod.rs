@@ -33,5 +33,7 @@ mod tests;
 pub use harmonics::{GravityError, GravitySample, SphericalHarmonicGravity};
 pub use icgem::{CoefficientErrors, GfcError, GravityField, TideSystem, GEMT1_GFC};
 
-/// GM the reference used for the Earth, point mass and harmonics alike (see the module docs).
-pub const REFERENCE_GM_M3_S2: f64 = crate::sim::scenario::MU_EARTH_REFERENCE;
+/// GM the reference used for the Earth, point mass and harmonics alike (see the module docs):
+/// |a|·r² of the point-mass rows is constant to 11 digits at this value. The scenario's default
+/// `earth.mu_m3_s2`.
+pub const REFERENCE_GM_M3_S2: f64 = 3.986004415e14;
