@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Independent reference values for src/ephemeris.rs, computed with the `jplephem` package.
+"""Independent reference values for src/environment/ephemeris.rs, computed with the `jplephem` package.
 
 Writes
 * tests/data/ephemeris_jplephem_de405.csv — DE405 through jplephem's own reader of the `de405`

@@ -10,14 +10,14 @@ The controller is the example LVLH-hold attitude controller of gnc-controller/sr
 (quaternion-feedback PD with rate damping, gyroscopic and reference-acceleration
 feed-forward, per-axis saturation),
 implemented here with the same operations in the same order, so this loop and the Rust
-master's loop with GncController.fmu (src/closed_loop.rs) give the same trajectory.
+master's loop with GncController.fmu (src/fmi2/closed_loop.rs) give the same trajectory.
 
 At each communication point t_k = k*h: read q_eiToBody_*, bodyAngularVelocityWrtEi_rad_s_*,
 eiPosition_m_*, eiVelocity_m_s_* from the FMU, compute the torque, set torqueBody_Nm_*, and
 fmi2DoStep(t_k, t_(k+1) - t_k): the FMU holds the torque over the step (FMI 2.0) and
 sub-steps with its integration step (a final partial step when h is not a multiple of it).
 
---csv writes the logged rows (the layout of src/closed_loop.rs::write_csv); --compare checks
+--csv writes the logged rows (the layout of src/fmi2/closed_loop.rs::write_csv); --compare checks
 them against a CSV of the Rust master to 1e-12 relative (exit status 1 otherwise); --study
 runs the loop at each listed communication step and prints settling time (pointing error
 < 0.1 deg for good), steady error (max after 3600 s) and torque peak; --plot writes a PNG of
@@ -276,7 +276,7 @@ def main():
     ap.add_argument("--duration", type=float, default=7200.0)
     ap.add_argument("--log-interval", type=float, default=1.0)
     ap.add_argument("--csv")
-    ap.add_argument("--compare", help="CSV of the Rust master (src/closed_loop.rs) to compare with")
+    ap.add_argument("--compare", help="CSV of the Rust master (src/fmi2/closed_loop.rs) to compare with")
     ap.add_argument("--study", help="comma-separated communication steps, e.g. 1,0.5,0.1")
     ap.add_argument("--plot", help="PNG file of pointing error and torque vs time")
     a = ap.parse_args()

@@ -59,7 +59,7 @@ and each body block is n_sub subintervals (equal lengths, in time order), each o
 subinterval of length h starting at t0 the position is sum_k c_k T_k(2 (t - t0)/h - 1).
 Axes: ICRF (the DE405/DE421 frame, aligned with J2000 to the few-milliarcsecond level). The
 Sun and EMB are relative to the solar-system barycentre, the Moon relative to the Earth.
-The file is read by `src/ephemeris.rs` (`Ephemeris::load`).
+The file is read by `src/environment/ephemeris.rs` (`Ephemeris::load`).
 """
 
 import importlib

@@ -1,10 +1,10 @@
 //! `sixdof`: a verified 6-DOF spacecraft dynamics simulation of the NESC orbital check cases.
 //!
-//! The source is layered; a module imports only from its own layer or a layer listed above it
-//! here (enforced by `tests/layering.rs`):
+//! The source is layered, bottom to top in this list: a module imports only from its own layer
+//! or one listed before it (`tests/layering.rs` fails on any upward import).
 //!
 //! * [`math`]: vectors, matrices, quaternions, small numerics (imports nothing of the crate).
-//! * [`reference`]: independent references (reference rows, analytic solutions).
+//! * [`reference`](mod@reference): independent references (reference rows, analytic solutions).
 //! * [`frames`]: time scales, Earth orientation, geodesy, attitude conventions.
 //! * [`environment`]: the physical models (gravity, atmosphere, ephemeris, third body, drag,
 //!   gravity torque), plain functions of state and time.

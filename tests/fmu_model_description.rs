@@ -16,7 +16,7 @@ fn checked_in_model_description_is_the_generated_one() {
     let checked_in = std::fs::read_to_string(path).unwrap_or_default();
     assert!(
         checked_in == generated,
-        "{path} differs from the model description generated from src/variables.rs; \
+        "{path} differs from the model description generated from src/fmi2/variables.rs; \
          regenerate it with `cargo run --release -p fmu-build -- --model-description-only`"
     );
 }

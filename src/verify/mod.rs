@@ -799,7 +799,7 @@ fn verify_case_inner(id: &str, opts: &VerifyOptions, progress: &dyn Fn(&str)) ->
     res.notes.extend(notes);
     if is_harmonics_case(&sc) && has_rows {
         res.notes.push(format!(
-            "{GGM05C_NOTE}: the reference rows were produced with GGM05C (JEOD's GEM-T1 override is inert), the scenario book names GEM-T1; see README \"What we learned\" and src/gravity/reference_check.rs"
+            "{GGM05C_NOTE}: the reference rows were produced with GGM05C (JEOD's GEM-T1 override is inert), the scenario book names GEM-T1; see README \"What we learned\" and src/environment/gravity/reference_check.rs"
         ));
     }
     res
