@@ -8,8 +8,9 @@ use sixdof::reference::refdata::{jeod, test_data_dir, RefRows};
 use sixdof::sim::outputs::Outputs;
 use sixdof::sim::scenario::{self, IntegratorKind, Scenario};
 use sixdof::sim::simulation::{DataDir, Simulation};
+use sixdof::verify::cases::reference_row_goals;
 use sixdof::verify::libration::{self, long_axis_angles};
-use sixdof::verify::reference_errors;
+use sixdof::verify::{reference_errors, Goal};
 
 fn run(sc: &Scenario) -> Vec<Outputs> {
     Simulation::new(sc, &DataDir::default_for_cli())
@@ -66,12 +67,12 @@ fn case_9d_matches_reference_rows() {
         "9D: {} rows, max |dr| = {dr:.3e} m, |dw| = {dw:.3e} rad/s, attitude {da:.3e} rad",
         e.time.len()
     );
-    // The goals, as verify reports them: 1e-4 m, 1e-6 rad, 1e-9 rad/s.
-    let (pos, att, rate) = sixdof::verify::goals("9D");
-    let bound = |g: sixdof::verify::Goal| g.expect("9D has the goal").0;
-    assert!(dr < bound(pos), "max |dr| {dr}");
-    assert!(dw < bound(rate), "max |dw| {dw}");
-    assert!(da < bound(att), "max attitude {da}");
+    // The goals verify reports: 1e-4 m, 1e-6 rad, 1e-9 rad/s.
+    let g = reference_row_goals("9D").expect("9D has reference rows");
+    let bound = |g: Option<Goal>| g.expect("9D has the goal").value;
+    assert!(dr < bound(g.position), "max |dr| {dr}");
+    assert!(dw < bound(g.rate), "max |dw| {dw}");
+    assert!(da < bound(g.attitude), "max attitude {da}");
 }
 
 #[test]
@@ -85,11 +86,11 @@ fn case_10d_matches_reference_rows() {
         e.time.last().unwrap()
     );
     assert_eq!(*e.time.last().unwrap(), 28_800.0);
-    // The goals, as verify reports them: 0.01°, 1e-7 rad/s.
-    let (_, att, rate) = sixdof::verify::goals("10D");
-    let bound = |g: sixdof::verify::Goal| g.expect("10D has the goal").0;
-    assert!(da < bound(att), "attitude {da}");
-    assert!(dw < bound(rate), "rate {dw}");
+    // The goals verify reports: 0.01°, 1e-7 rad/s.
+    let g = reference_row_goals("10D").expect("10D has reference rows");
+    let bound = |g: Option<Goal>| g.expect("10D has the goal").value;
+    assert!(da < bound(g.attitude), "attitude {da}");
+    assert!(dw < bound(g.rate), "rate {dw}");
 }
 
 #[test]

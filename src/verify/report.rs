@@ -2,7 +2,7 @@
 //! summary table, then per case its checks and, for every plotted quantity, the absolute time
 //! history and the difference against the case's reference (inline SVG, no external files).
 
-use super::{plots, CaseResult, Outcome, Quantity, Summary};
+use super::{plots, CaseResult, Check, Goal, Outcome, Quantity, Summary};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -57,34 +57,81 @@ fn check_rows(out: &mut String, r: &CaseResult, with_case: bool) {
         };
         let _ = writeln!(
             out,
-            "<tr class=\"{class}\">{case}<td>{}</td><td class=\"num\">{:.3e}</td><td>{}</td><td class=\"num\">{}</td><td>{}</td><td class=\"res\">{}</td><td>{}</td></tr>",
+            "<tr class=\"{class}\">{case}<td>{}</td><td class=\"num\">{:.3e}</td><td>{}</td><td class=\"num\">{}</td>{}<td class=\"res\">{}</td><td>{}</td></tr>",
             esc(&c.quantity),
             c.max_error,
             esc(c.unit),
             fmt_opt(c.criterion),
-            c.goal.map_or("–".into(), |(g, i)| format!("{g:.1e} ({i})")),
+            goal_cell(c.goal),
             o.label(),
             esc(&note)
         );
     }
 }
 
+/// The goal's value and label; the full rationale as the cell's tooltip.
+fn goal_cell(goal: Option<Goal>) -> String {
+    match goal {
+        None => "<td>–</td>".into(),
+        Some(g) => format!(
+            "<td title=\"{}\">{:.1e} ({})</td>",
+            esc(g.rationale),
+            g.value,
+            esc(g.label)
+        ),
+    }
+}
+
+/// Every goal of a case's checks with its full rationale (what the number is grounded on).
+fn goal_list(out: &mut String, r: &CaseResult) {
+    let goals: Vec<(&Check, Goal)> = r
+        .checks
+        .iter()
+        .filter_map(|c| c.goal.map(|g| (c, g)))
+        .collect();
+    if goals.is_empty() {
+        return;
+    }
+    out.push_str("<p class=\"note\">Goals and their grounds:</p><ul class=\"goals\">\n");
+    for (c, g) in goals {
+        let _ = writeln!(
+            out,
+            "<li><b>{}</b> ≤ {:.1e} {}: {}</li>",
+            esc(&c.quantity),
+            g.value,
+            esc(c.unit),
+            esc(g.rationale)
+        );
+    }
+    out.push_str("</ul>\n");
+}
+
 fn table_head(with_case: bool) -> String {
     format!(
-        "<table><tr>{}<th>quantity</th><th>max error</th><th>unit</th><th>criterion (scenario book)</th><th>project goal (issue)</th><th>result</th><th>note</th></tr>\n",
+        "<table><tr>{}<th>quantity</th><th>max error</th><th>unit</th><th>criterion (scenario book)</th><th>project goal (grounds)</th><th>result</th><th>note</th></tr>\n",
         if with_case { "<th>case</th>" } else { "" }
     )
 }
 
 /// The report as an HTML string. `header` is a line about the run (runner, time).
 pub fn render(results: &[CaseResult], header: &str) -> String {
-    let sm = Summary::of(results);
     let mut h = String::with_capacity(1 << 20);
     let _ = write!(
         h,
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sixdof verification</title><style>{STYLE}</style></head><body>\n<h1>sixdof verification: NESC orbital check cases</h1>\n<p class=\"note\">{}</p>\n",
         esc(header)
     );
+    summary(&mut h, results);
+    for r in results {
+        case_section(&mut h, r);
+    }
+    h += "</body></html>\n";
+    h
+}
+
+/// The summary: counts, how to read the table, every check of every case.
+fn summary(h: &mut String, results: &[CaseResult]) {
+    let sm = Summary::of(results);
     let _ = writeln!(h, "<h2 id=\"summary\">Summary</h2>");
     let _ = writeln!(
         h,
@@ -96,8 +143,8 @@ pub fn render(results: &[CaseResult], header: &str) -> String {
         sm.not_run,
         if sm.ok() { 0 } else { 1 }
     );
-    h += "<p class=\"note\">Criterion: the originating comparison process's per-point criterion (scenario book). Goal: the project's tighter goal and the issue that set it. FAIL* marks a known, documented discrepancy of the reference data (the harmonics reference rows were produced with GGM05C, not the GEM-T1 the book names and the project ships; see the README, \"What we learned\"): shown and not relaxed, but not counted in the exit status. Differences are ours − reference.</p>\n";
-    h += &table_head(true);
+    *h += "<p class=\"note\">Criterion: the originating comparison process's per-point criterion (scenario book). Goal: the project's goal and a short label of what its number is grounded on (the full rationale on hover and under each case). FAIL* marks a known, documented discrepancy of the reference data (the harmonics reference rows were produced with GGM05C, not the GEM-T1 the book names and the project ships; see the README, \"What we learned\"): shown and not relaxed, but not counted in the exit status. Differences are ours − reference.</p>\n";
+    *h += &table_head(true);
     for r in results {
         if let Some(why) = &r.not_run {
             let _ = writeln!(
@@ -107,96 +154,101 @@ pub fn render(results: &[CaseResult], header: &str) -> String {
                 esc(why)
             );
         }
-        check_rows(&mut h, r, true);
+        check_rows(h, r, true);
     }
-    h += "</table>\n";
+    *h += "</table>\n";
+}
 
-    for r in results {
-        let _ = writeln!(
-            h,
-            "<section class=\"case\" id=\"case-{0}\"><h2>Case {0}</h2><p>{1} <span class=\"note\">({2:.1} s)</span></p>",
-            esc(&r.case),
-            esc(&r.description),
-            r.seconds
-        );
-        if let Some(why) = &r.not_run {
-            let _ = writeln!(h, "<p><b>Not run:</b> {}</p></section>", esc(why));
-            continue;
-        }
-        for n in &r.notes {
-            let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(n));
-        }
-        if !r.constants.is_empty() {
-            h += "<table><tr><th>constant</th><th>value</th><th>unit</th></tr>\n";
-            for (n, v, u) in &r.constants {
-                let _ = writeln!(
-                    h,
-                    "<tr><td>{}</td><td class=\"num\">{v:e}</td><td>{}</td></tr>",
-                    esc(n),
-                    esc(u)
-                );
-            }
-            h += "</table>\n";
-        }
-        if !r.checks.is_empty() {
-            h += &table_head(false);
-            check_rows(&mut h, r, false);
-            h += "</table>\n";
-        }
-        if r.rows.is_empty() {
-            h += "</section>\n";
-            continue;
-        }
-        h += "<div class=\"plots\">\n";
-        let t: Vec<f64> = r.rows.iter().map(|o| o.time_s).collect();
-        for q in Quantity::ALL {
-            let v: Vec<[f64; 3]> = r.rows.iter().map(|o| q.get(o)).collect();
-            let svg = plots::plot_components(
-                &format!("{} {}", r.case, q.title()),
-                q.unit(),
-                q.components(),
-                &t,
-                &v,
-            );
+/// One case: notes, constants, checks with their goals' grounds, and the plots.
+fn case_section(h: &mut String, r: &CaseResult) {
+    let _ = writeln!(
+        h,
+        "<section class=\"case\" id=\"case-{0}\"><h2>Case {0}</h2><p>{1} <span class=\"note\">({2:.1} s)</span></p>",
+        esc(&r.case),
+        esc(&r.description),
+        r.seconds
+    );
+    if let Some(why) = &r.not_run {
+        let _ = writeln!(h, "<p><b>Not run:</b> {}</p></section>", esc(why));
+        return;
+    }
+    for n in &r.notes {
+        let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(n));
+    }
+    if !r.constants.is_empty() {
+        *h += "<table><tr><th>constant</th><th>value</th><th>unit</th></tr>\n";
+        for (n, v, u) in &r.constants {
             let _ = writeln!(
                 h,
-                "<figure class=\"plot\" data-case=\"{}\" data-quantity=\"{}\" data-kind=\"absolute\">{svg}<figcaption>{} ({})</figcaption></figure>",
-                esc(&r.case),
-                q.id(),
-                esc(q.title()),
-                esc(q.unit())
+                "<tr><td>{}</td><td class=\"num\">{v:e}</td><td>{}</td></tr>",
+                esc(n),
+                esc(u)
             );
-            match r.diffs.iter().find(|d| d.quantity == q) {
-                Some(d) => {
-                    let svg = plots::plot_components(
-                        &format!("{} Δ {}", r.case, q.title()),
-                        q.unit(),
-                        q.components(),
-                        &d.times,
-                        &d.diff,
-                    );
-                    let _ = writeln!(
-                        h,
-                        "<figure class=\"plot\" data-case=\"{}\" data-quantity=\"{}\" data-kind=\"difference\">{svg}<figcaption>difference: ours − {}</figcaption></figure>",
-                        esc(&r.case),
-                        q.id(),
-                        esc(&d.against)
-                    );
-                }
-                None => {
-                    let _ = writeln!(
-                        h,
-                        "<figure class=\"plot\" data-case=\"{}\" data-quantity=\"{}\" data-kind=\"none\"><figcaption>no reference for this quantity</figcaption></figure>",
-                        esc(&r.case),
-                        q.id()
-                    );
-                }
+        }
+        *h += "</table>\n";
+    }
+    if !r.checks.is_empty() {
+        *h += &table_head(false);
+        check_rows(h, r, false);
+        *h += "</table>\n";
+        goal_list(h, r);
+    }
+    if r.rows.is_empty() {
+        *h += "</section>\n";
+        return;
+    }
+    plot_figures(h, r);
+}
+
+/// For every quantity, the absolute time history and the difference against the case's reference.
+fn plot_figures(h: &mut String, r: &CaseResult) {
+    *h += "<div class=\"plots\">\n";
+    let t: Vec<f64> = r.rows.iter().map(|o| o.time_s).collect();
+    for q in Quantity::ALL {
+        let v: Vec<[f64; 3]> = r.rows.iter().map(|o| q.get(o)).collect();
+        let svg = plots::plot_components(
+            &format!("{} {}", r.case, q.title()),
+            q.unit(),
+            q.components(),
+            &t,
+            &v,
+        );
+        let _ = writeln!(
+            h,
+            "<figure class=\"plot\" data-case=\"{}\" data-quantity=\"{}\" data-kind=\"absolute\">{svg}<figcaption>{} ({})</figcaption></figure>",
+            esc(&r.case),
+            q.id(),
+            esc(q.title()),
+            esc(q.unit())
+        );
+        match r.diffs.iter().find(|d| d.quantity == q) {
+            Some(d) => {
+                let svg = plots::plot_components(
+                    &format!("{} Δ {}", r.case, q.title()),
+                    q.unit(),
+                    q.components(),
+                    &d.times,
+                    &d.diff,
+                );
+                let _ = writeln!(
+                    h,
+                    "<figure class=\"plot\" data-case=\"{}\" data-quantity=\"{}\" data-kind=\"difference\">{svg}<figcaption>difference: ours − {}</figcaption></figure>",
+                    esc(&r.case),
+                    q.id(),
+                    esc(&d.against)
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    h,
+                    "<figure class=\"plot\" data-case=\"{}\" data-quantity=\"{}\" data-kind=\"none\"><figcaption>no reference for this quantity</figcaption></figure>",
+                    esc(&r.case),
+                    q.id()
+                );
             }
         }
-        h += "</div></section>\n";
     }
-    h += "</body></html>\n";
-    h
+    *h += "</div></section>\n";
 }
 
 /// Writes `dir/report.html`; returns its path.
@@ -213,6 +265,7 @@ pub fn write_report(results: &[CaseResult], header: &str, dir: &Path) -> std::io
 mod tests {
     use super::super::*;
     use super::*;
+    use crate::sim::simulation::DataDir;
 
     /// The report for two shortened cases, run in-process: the summary, a section per case,
     /// and an absolute and a difference plot for every quantity.
@@ -265,6 +318,17 @@ mod tests {
         assert_eq!(html.matches("<svg").count(), 2 * 6 * 2);
         assert!(html.contains("J2000 position vs Kepler"));
         assert!(html.contains("J2000 position vs reference rows"));
+        // Goals print value and label; their full rationale is on hover and under the case.
+        let g = cases::reference_row_goals("9D")
+            .and_then(|g| g.position)
+            .unwrap();
+        assert!(html.contains(&format!("<td title=\"{}\">", esc(g.rationale))));
+        assert!(html.contains(&format!("{:.1e} ({})</td>", g.value, esc(g.label))));
+        assert_eq!(
+            html.matches("Goals and their grounds").count(),
+            2,
+            "cases 2 and 9D"
+        );
         assert!(!html.contains("src=\"http"), "self-contained");
         std::fs::remove_dir_all(&dir).unwrap();
     }
