@@ -79,14 +79,14 @@ pub fn plot_components(
     }
 }
 
-fn try_plot(
+/// The three component curves, decimated, without non-finite points; the caption says how
+/// many values were not drawn.
+fn finite_curves(
     title: &str,
-    y_label: &str,
-    labels: [&str; 3],
     times: &[f64],
     values: &[[f64; 3]],
-) -> Result<String, String> {
-    let curves: Vec<Vec<(f64, f64)>> = (0..3)
+) -> (Vec<Vec<(f64, f64)>>, String) {
+    let curves = (0..3)
         .map(|k| {
             let y: Vec<f64> = values.iter().map(|v| v[k]).collect();
             decimate(times, &y)
@@ -96,6 +96,17 @@ fn try_plot(
         })
         .collect();
     let dropped = values.iter().flatten().filter(|v| !v.is_finite()).count();
+    let caption = if dropped > 0 {
+        format!("{title} ({dropped} non-finite values not drawn)")
+    } else {
+        title.to_string()
+    };
+    (curves, caption)
+}
+
+/// The plotted ranges (t0, t1, y0, y1) of the curves: their extent, the y range padded by 5 %
+/// (a flat curve by 1e-9 of its value), defaults when nothing is finite.
+fn plot_range(curves: &[Vec<(f64, f64)>]) -> (f64, f64, f64, f64) {
     let all = curves.iter().flatten();
     let (mut t0, mut t1, mut y0, mut y1) = (
         f64::INFINITY,
@@ -124,12 +135,19 @@ fn try_plot(
         y0 -= pad;
         y1 += pad;
     }
+    (t0, t1, y0, y1)
+}
+
+fn try_plot(
+    title: &str,
+    y_label: &str,
+    labels: [&str; 3],
+    times: &[f64],
+    values: &[[f64; 3]],
+) -> Result<String, String> {
+    let (curves, caption) = finite_curves(title, times, values);
+    let (t0, t1, y0, y1) = plot_range(&curves);
     let span = y1 - y0;
-    let caption = if dropped > 0 {
-        format!("{title} ({dropped} non-finite values not drawn)")
-    } else {
-        title.to_string()
-    };
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (WIDTH, HEIGHT)).into_drawing_area();
