@@ -1,19 +1,31 @@
-//! `cargo run --release -p fmu-build [-- --update-model-description] [--model-description-only] [--keep-debug]`
+//! `cargo run --release -p fmu-build [-- OPTIONS]`
 //!
-//! Builds the cdylibs of the dynamics FMU and of the example controller
-//! (`cargo build --release --lib -p sixdof -p gnc-controller-fmu`) and writes
-//! `target/fmu/SixDof.fmu` and `target/fmu/GncController.fmu`. The model descriptions packaged
-//! are generated from the variable tables (`sixdof::variables`, `gnc_controller`); the
-//! checked-in copies `modelDescription/modelDescription.xml` and
+//! Builds the cdylibs of the dynamics FMU and of the example controller with the `fmu-release`
+//! profile (stripped) — on x86-64 Linux against glibc 2.17 with cargo-zigbuild — checks them
+//! and writes `target/fmu/SixDof.fmu` and `target/fmu/GncController.fmu`. The model
+//! descriptions packaged are generated from the variable tables (`sixdof::variables`,
+//! `gnc_controller`); the checked-in copies `modelDescription/modelDescription.xml` and
 //! `gnc-controller/modelDescription.xml` are compared with them (a warning here, a test
-//! failure in `cargo test`) and rewritten with `--update-model-description`.
-//! `--model-description-only` skips the build and the FMUs. The packaged libraries have their
-//! debug information stripped (`objcopy --strip-debug`, when binutils is installed) unless
-//! `--keep-debug` is given.
+//! failure in `cargo test`).
 
 use anyhow::{bail, Context, Result};
+use fmu_build::binary::Platform;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+
+const USAGE: &str = "usage: fmu-build [OPTIONS]
+
+Builds target/fmu/SixDof.fmu and target/fmu/GncController.fmu.
+
+  --binary PLATFORM=FILE             add a SixDof binary built elsewhere (PLATFORM: linux64,
+                                     win64, darwin64; e.g. --binary win64=sixdof.dll); one for
+                                     this machine's platform replaces the library built here
+  --controller-binary PLATFORM=FILE  the same for GncController.fmu
+  --host-build                       link the linux64 libraries against this machine's glibc
+                                     instead of glibc 2.17 (no cargo-zigbuild/zig needed; the
+                                     FMU then does not load on older systems)
+  --update-model-description         rewrite the checked-in model descriptions
+  --model-description-only           only that: no build, no FMUs
+  -h, --help";
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -30,23 +42,44 @@ fn main() {
     }
 }
 
+fn platform_binary(opt: &str, value: Option<&String>) -> Result<(Platform, PathBuf)> {
+    let v = value.with_context(|| format!("{opt} needs PLATFORM=FILE"))?;
+    let (p, f) = v
+        .split_once('=')
+        .with_context(|| format!("{opt} {v}: expected PLATFORM=FILE (e.g. win64=sixdof.dll)"))?;
+    let platform: Platform = p.parse().with_context(|| format!("{opt} {v}"))?;
+    if f.is_empty() {
+        bail!("{opt} {v}: no file after '='");
+    }
+    Ok((platform, PathBuf::from(f)))
+}
+
 fn run() -> Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut update = false;
     let mut md_only = false;
-    let mut keep_debug = false;
-    for a in &args {
+    let mut host_build = false;
+    let mut binaries = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
         match a.as_str() {
             "--update-model-description" => update = true,
-            "--keep-debug" => keep_debug = true,
+            "--host-build" => host_build = true,
             "--model-description-only" => {
                 md_only = true;
                 update = true;
             }
+            "--binary" | "--controller-binary" => {
+                let (p, f) = platform_binary(a, it.next())?;
+                let id = if a == "--binary" {
+                    sixdof::variables::MODEL_IDENTIFIER
+                } else {
+                    gnc_controller::MODEL_IDENTIFIER
+                };
+                binaries.push((id.to_string(), p, f));
+            }
             "-h" | "--help" => {
-                println!(
-                    "usage: fmu-build [--update-model-description] [--model-description-only]"
-                );
+                println!("{USAGE}");
                 return Ok(());
             }
             _ => bail!("unknown argument '{a}' (see --help)"),
@@ -83,71 +116,36 @@ fn run() -> Result<()> {
         return Ok(());
     }
 
-    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-    let args = [
-        "build",
-        "--release",
-        "--lib",
-        "-p",
-        "sixdof",
-        "-p",
-        "gnc-controller-fmu",
-    ];
-    let status = Command::new(&cargo)
-        .current_dir(&root)
-        .args(args)
-        .status()
-        .context("cannot run cargo")?;
-    if !status.success() {
-        bail!("cargo {} failed ({status})", args.join(" "));
-    }
-    let target = std::env::var_os("CARGO_TARGET_DIR")
+    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
-    let release = target.join("release");
-    let fmu_dir = target.join("fmu");
-    let controller = fmu_build::PackageInputs {
-        model_identifier: gnc_controller::MODEL_IDENTIFIER,
-        shared_library: release.join(fmu_build::cdylib_name("gnc-controller-fmu")),
-        resources: Vec::new(),
-        model_description: gnc_controller::model_description_xml(),
+    let opts = fmu_build::assemble::Options {
+        root,
+        out_dir: target_dir.join("fmu"),
+        target_dir,
+        host_build,
+        binaries,
     };
-    let dynamics =
-        fmu_build::PackageInputs::sixdof(release.join(fmu_build::cdylib_name("sixdof")), &root);
-    for mut inputs in [dynamics, controller] {
-        let out = fmu_dir.join(format!("{}.fmu", inputs.model_identifier));
-        let lib = inputs.shared_library.clone();
-        if !keep_debug {
-            inputs.shared_library = strip_debug(&lib, &fmu_dir, inputs.model_identifier);
+    let reports = fmu_build::assemble::build_fmus(&opts, &mut |m| eprintln!("fmu-build: {m}"))?;
+    for r in &reports {
+        println!("{}", r.path.display());
+        eprintln!("fmu-build: {} ({} bytes):", r.path.display(), r.bytes);
+        for b in &r.binaries {
+            let needs = b.info.link_needs.as_ref().map_or(String::new(), |n| {
+                format!(
+                    "; newest symbol version {}; libraries {}",
+                    n.newest_glibc().unwrap_or_else(|| "none".into()),
+                    n.needed.join(" ")
+                )
+            });
+            eprintln!(
+                "fmu-build:   {:<8} {} bytes, {}{needs} ({})",
+                b.platform.folder(),
+                b.bytes,
+                b.info.format,
+                b.source.display()
+            );
         }
-        let packaged = fmu_build::package(&inputs, &out);
-        if inputs.shared_library.starts_with(&fmu_dir) {
-            let _ = std::fs::remove_file(&inputs.shared_library);
-        }
-        packaged?;
-        println!("{}", out.display());
     }
     Ok(())
-}
-
-/// A copy of the library without debug information, or the library itself when objcopy is
-/// not available.
-fn strip_debug(lib: &Path, dir: &Path, model_identifier: &str) -> PathBuf {
-    let _ = std::fs::create_dir_all(dir);
-    let stripped = dir.join(format!(
-        "{model_identifier}-stripped-{}.so",
-        std::process::id()
-    ));
-    match Command::new("objcopy")
-        .arg("--strip-debug")
-        .arg(lib)
-        .arg(&stripped)
-        .status()
-    {
-        Ok(s) if s.success() => stripped,
-        _ => {
-            eprintln!("fmu-build: objcopy not available: packaging the library with its debug information");
-            lib.to_path_buf()
-        }
-    }
 }

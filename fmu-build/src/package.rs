@@ -1,21 +1,10 @@
 // Packaging of the workspace's FMUs (SixDof.fmu, GncController.fmu). Kept free of crate-local
-// paths so the integration tests can `#[path]`-include it (they need only `anyhow`, `zip` and
-// `sixdof`).
+// paths so the integration tests can `#[path]`-include it with the rest of the crate.
 
+use super::binary::Platform;
 use anyhow::{bail, Context, Result};
 use std::io::Write;
 use std::path::{Path, PathBuf};
-
-/// The FMU's platform folder for this build.
-pub fn platform_folder() -> &'static str {
-    match (std::env::consts::OS, std::env::consts::ARCH) {
-        ("linux", "x86_64") | ("linux", "aarch64") => "linux64",
-        ("linux", "x86") => "linux32",
-        ("macos", _) => "darwin64",
-        ("windows", "x86_64") => "win64",
-        _ => "unknown",
-    }
-}
 
 /// A folder whose regular files (those with extension `ext`, if given) go to
 /// `resources/<into>/` (`into` empty: `resources/`).
@@ -27,11 +16,11 @@ pub struct ResourceDir {
 
 /// What goes into an FMU.
 pub struct PackageInputs {
-    /// `modelIdentifier`: the library is `binaries/<platform>/<modelIdentifier>` plus the
+    /// `modelIdentifier`: each library is `binaries/<platform>/<modelIdentifier>` plus the
     /// platform's library suffix (`.so`, `.dylib`, `.dll`), as FMI 2.0 names them.
     pub model_identifier: &'static str,
-    /// The cdylib (`libsixdof.so`, `libgnc_controller_fmu.so`).
-    pub shared_library: PathBuf,
+    /// The shared libraries, one per platform (`libsixdof.so` for linux64, ...).
+    pub binaries: Vec<(Platform, PathBuf)>,
     pub resources: Vec<ResourceDir>,
     /// The `modelDescription.xml` text.
     pub model_description: String,
@@ -40,10 +29,10 @@ pub struct PackageInputs {
 impl PackageInputs {
     /// SixDof.fmu: `data/` into `resources/`, the case files `cases/*.toml` into
     /// `resources/cases/`.
-    pub fn sixdof(shared_library: PathBuf, root: &Path) -> Self {
+    pub fn sixdof(binaries: Vec<(Platform, PathBuf)>, root: &Path) -> Self {
         Self {
             model_identifier: sixdof::variables::MODEL_IDENTIFIER,
-            shared_library,
+            binaries,
             resources: vec![
                 ResourceDir {
                     dir: root.join("data"),
@@ -59,16 +48,6 @@ impl PackageInputs {
             model_description: sixdof::variables::model_description_xml(),
         }
     }
-}
-
-/// File name of a workspace cdylib (`libsixdof.so` for crate `sixdof`).
-pub fn cdylib_name(crate_name: &str) -> String {
-    format!(
-        "{}{}{}",
-        std::env::consts::DLL_PREFIX,
-        crate_name.replace('-', "_"),
-        std::env::consts::DLL_SUFFIX
-    )
 }
 
 fn sorted_files(dir: &Path, ext: Option<&str>) -> Result<Vec<PathBuf>> {
@@ -87,8 +66,19 @@ fn sorted_files(dir: &Path, ext: Option<&str>) -> Result<Vec<PathBuf>> {
 /// reader never sees half an archive). Entries have a fixed timestamp, so the archive depends
 /// only on its contents.
 pub fn package(inputs: &PackageInputs, out: &Path) -> Result<()> {
-    let lib = std::fs::read(&inputs.shared_library)
-        .with_context(|| format!("cannot read {}", inputs.shared_library.display()))?;
+    if inputs.binaries.is_empty() {
+        bail!("no binary for {}", inputs.model_identifier);
+    }
+    let mut libs = Vec::new();
+    for (platform, path) in &inputs.binaries {
+        if libs.iter().any(|(p, _)| p == platform) {
+            bail!("two {platform} binaries for {}", inputs.model_identifier);
+        }
+        let bytes =
+            std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+        libs.push((*platform, bytes));
+    }
+    libs.sort_by_key(|(p, _)| *p);
     if !inputs.model_description.contains("fmiModelDescription") {
         bail!("the model description text is not an FMI model description");
     }
@@ -110,15 +100,17 @@ pub fn package(inputs: &PackageInputs, out: &Path) -> Result<()> {
             Ok(())
         };
         add("modelDescription.xml", inputs.model_description.as_bytes())?;
-        add(
-            &format!(
-                "binaries/{}/{}{}",
-                platform_folder(),
-                inputs.model_identifier,
-                std::env::consts::DLL_SUFFIX
-            ),
-            &lib,
-        )?;
+        for (platform, lib) in &libs {
+            add(
+                &format!(
+                    "binaries/{}/{}{}",
+                    platform.folder(),
+                    inputs.model_identifier,
+                    platform.suffix()
+                ),
+                lib,
+            )?;
+        }
         for r in &inputs.resources {
             for p in sorted_files(&r.dir, r.ext)? {
                 let name = p.file_name().unwrap().to_string_lossy().into_owned();

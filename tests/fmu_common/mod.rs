@@ -1,85 +1,72 @@
-//! Shared by the tests/fmu_*.rs and closed_loop.rs integration tests: packages the FMUs once
-//! per process (and under a file lock across processes) from the cdylibs that this
-//! `cargo test` run built, at `<target>/fmu/SixDof.fmu` and `<target>/fmu/GncController.fmu`
-//! (the controller's cdylib is built because `gnc-controller-fmu` is a dev-dependency), and
+//! Shared by the tests/fmu_*.rs and closed_loop.rs integration tests: the FMUs exactly as
+//! `fmu-build` ships them, built once per process (and under a file lock across processes)
+//! by the fmu-build crate's own code (included below): the cdylibs with the `fmu-release`
+//! profile against glibc 2.17 (cargo-zigbuild; cargo only rebuilds what changed), every binary
+//! checked, packaged at `<target>/fmu/SixDof.fmu` and `<target>/fmu/GncController.fmu`; and
 //! helpers for the FMU's log messages.
 #![allow(dead_code)]
 
-#[path = "../../fmu-build/src/package.rs"]
-mod package;
+#[path = "../../fmu-build/src/lib.rs"]
+pub mod fmu_build;
 
 use sixdof::fmu_master::{self, Fmu, LoggedMessage};
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// `<target>/<profile>`: the directory of the artifacts of this test run (the test executable
-/// is `<target>/<profile>/deps/<name>-<hash>`).
-fn profile_dir() -> PathBuf {
+/// `<target>`: the test executable is `<target>/<profile>/deps/<name>-<hash>`.
+pub fn target_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable path");
     exe.parent()
+        .and_then(Path::parent)
         .and_then(Path::parent)
         .expect("test executable lies in <target>/<profile>/deps")
         .to_path_buf()
 }
 
-fn workspace_root() -> PathBuf {
+pub fn workspace_root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The cdylib `crate_name` of this test run's profile (dependencies' and the package's own
-/// lie in deps/; the package's is uplifted to <profile>/ only when the library itself is the
-/// build's target).
-fn cdylib(crate_name: &str) -> PathBuf {
-    let dir = profile_dir();
-    let name = package::cdylib_name(crate_name);
-    [dir.join("deps").join(&name), dir.join(&name)]
-        .into_iter()
-        .find(|p| p.is_file())
-        .unwrap_or_else(|| {
-            panic!(
-                "{name} missing in {}: the {crate_name} cdylib should be built with the tests",
-                dir.display()
-            )
-        })
+/// Both FMUs as `cargo run --release -p fmu-build` writes them (built and checked once per
+/// test process, serialised with other test processes doing the same).
+pub fn packaged() -> &'static [fmu_build::assemble::FmuReport] {
+    static R: OnceLock<Vec<fmu_build::assemble::FmuReport>> = OnceLock::new();
+    R.get_or_init(|| {
+        let target = target_dir();
+        let out_dir = target.join("fmu");
+        std::fs::create_dir_all(&out_dir).unwrap();
+        let lock = std::fs::File::create(out_dir.join(".package.lock")).unwrap();
+        lock.lock().unwrap();
+        let opts = fmu_build::assemble::Options {
+            root: workspace_root(),
+            target_dir: target,
+            out_dir,
+            host_build: false,
+            binaries: Vec::new(),
+        };
+        let reports = fmu_build::assemble::build_fmus(&opts, &mut |m| eprintln!("fmu-build: {m}"))
+            .unwrap_or_else(|e| panic!("building the FMUs as fmu-build does: {e:#}"));
+        lock.unlock().unwrap();
+        reports
+    })
 }
 
-/// Packages `inputs` to `<target>/fmu/<modelIdentifier>.fmu`, serialised with other test
-/// processes packaging at the same time.
-fn package_locked(inputs: package::PackageInputs) -> PathBuf {
-    let out_dir = profile_dir().parent().unwrap().join("fmu");
-    std::fs::create_dir_all(&out_dir).unwrap();
-    let out = out_dir.join(format!("{}.fmu", inputs.model_identifier));
-    let lock = std::fs::File::create(out_dir.join(".package.lock")).unwrap();
-    lock.lock().unwrap();
-    package::package(&inputs, &out).expect("packaging the FMU");
-    lock.unlock().unwrap();
-    out
+fn packaged_path(model_identifier: &str) -> &'static Path {
+    &packaged()
+        .iter()
+        .find(|r| r.model_identifier == model_identifier)
+        .unwrap_or_else(|| panic!("fmu-build wrote no {model_identifier}.fmu"))
+        .path
 }
 
-/// The packaged dynamics FMU, built from the cdylib `cargo test` just compiled along with the
-/// rlib (the lib target is both), so it is never stale.
+/// The packaged dynamics FMU (`SixDof.fmu`).
 pub fn fmu_path() -> &'static Path {
-    static P: OnceLock<PathBuf> = OnceLock::new();
-    P.get_or_init(|| {
-        package_locked(package::PackageInputs::sixdof(
-            cdylib("sixdof"),
-            &workspace_root(),
-        ))
-    })
+    packaged_path(sixdof::variables::MODEL_IDENTIFIER)
 }
 
-/// The packaged controller FMU (`GncController.fmu`), from the `gnc-controller-fmu` cdylib of
-/// this test run.
+/// The packaged controller FMU (`GncController.fmu`).
 pub fn controller_fmu_path() -> &'static Path {
-    static P: OnceLock<PathBuf> = OnceLock::new();
-    P.get_or_init(|| {
-        package_locked(package::PackageInputs {
-            model_identifier: gnc_controller::MODEL_IDENTIFIER,
-            shared_library: cdylib("gnc-controller-fmu"),
-            resources: Vec::new(),
-            model_description: gnc_controller::model_description_xml(),
-        })
-    })
+    packaged_path(gnc_controller::MODEL_IDENTIFIER)
 }
 
 /// The FMU loaded (unzipped) once per test process.
