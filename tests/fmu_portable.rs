@@ -542,12 +542,47 @@ fn a_multi_platform_fmu_carries_every_binary_at_its_platform_path() {
     assert!(e.contains("nonexistent.dll does not exist"), "{e}");
     let unknown = assemble::Options {
         binaries: vec![("Other".into(), Platform::Win64, dll.clone())],
-        ..opts
+        ..opts.clone()
     };
     let e = format!(
         "{:#}",
         assemble::build_fmus(&unknown, &mut |_| {}).unwrap_err()
     );
     assert!(e.contains("no FMU 'Other'"), "{e}");
+
+    // A linux64 binary given replaces the one built here (with a note); it is audited too.
+    let so = dir.join("SixDof.so");
+    std::fs::write(&so, stub(&dir, "x86_64-linux-gnu", &f, true, "multi.so")).unwrap();
+    let mut notes = Vec::new();
+    let replaced = assemble::Options {
+        binaries: vec![("SixDof".into(), Platform::Linux64, so.clone())],
+        ..opts.clone()
+    };
+    let reports = assemble::build_fmus(&replaced, &mut |m| notes.push(m.to_string())).unwrap();
+    assert_eq!(
+        zip_entry(&reports[0].path, "binaries/linux64/SixDof.so"),
+        std::fs::read(&so).unwrap()
+    );
+    assert!(
+        notes
+            .iter()
+            .any(|n| n.contains("the linux64 binary given replaces the one built here")),
+        "{notes:?}"
+    );
+    let patched_so = dir.join("patched.so");
+    let shipped = zip_entry(fmu_common::fmu_path(), "binaries/linux64/SixDof.so");
+    std::fs::write(&patched_so, patched(&shipped, "GLIBC_2.14", "GLIBC_2.34")).unwrap();
+    let newer = assemble::Options {
+        binaries: vec![("SixDof".into(), Platform::Linux64, patched_so)],
+        ..opts
+    };
+    let e = format!(
+        "{:#}",
+        assemble::build_fmus(&newer, &mut |_| {}).unwrap_err()
+    );
+    assert!(
+        e.contains("does not meet the linux64 baseline") && e.contains("GLIBC_2.34"),
+        "{e}"
+    );
     std::fs::remove_dir_all(dir).unwrap();
 }

@@ -3,7 +3,7 @@
 // (package.rs) as `<target>/fmu/<modelIdentifier>.fmu`. Kept free of crate-local paths so the
 // integration tests can `#[path]`-include it with the rest of the crate.
 
-use super::binary::{check_binary, promised_functions, BinaryInfo, Platform};
+use super::binary::{check_binary, promised_functions, BinaryInfo, Platform, ALLOWED_LIBRARIES};
 use super::package::{package, PackageInputs};
 use super::toolchain::{build_cdylibs, PROFILE};
 use anyhow::{bail, Context, Result};
@@ -127,7 +127,8 @@ pub fn build_fmus(opts: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<FmuRe
                 let violations = needs.violations();
                 if !violations.is_empty() {
                     let text = format!(
-                        "the {what} does not meet the linux64 baseline (glibc 2.17, manylinux2014 libraries): {}",
+                        "the {what} does not meet the linux64 baseline (symbol versions up to GLIBC_2.17 and GCC_4.8.0; libraries {}): {}",
+                        ALLOWED_LIBRARIES.join(", "),
                         violations.join("; ")
                     );
                     if !opts.host_build {

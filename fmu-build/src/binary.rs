@@ -280,9 +280,7 @@ impl LinkNeeds {
         let mut v = Vec::new();
         for lib in &self.needed {
             if !ALLOWED_LIBRARIES.contains(&lib.as_str()) {
-                v.push(format!(
-                    "needs {lib}, which is not among the baseline's libraries {ALLOWED_LIBRARIES:?}"
-                ));
+                v.push(format!("needs {lib} (not a baseline library)"));
             }
         }
         for (file, version) in &self.versions {
@@ -294,9 +292,7 @@ impl LinkNeeds {
                 false
             };
             if !ok {
-                v.push(format!(
-                    "needs {version} from {file}, above the glibc 2.17 baseline (GLIBC_2.17, GCC_4.8.0)"
-                ));
+                v.push(format!("needs {version} from {file}"));
             }
         }
         v
