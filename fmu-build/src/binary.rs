@@ -45,7 +45,7 @@ impl Platform {
             Platform::Linux64 => "an ELF 64-bit x86-64 shared object (.so)",
             Platform::Win64 => "a PE32+ x86-64 DLL (.dll)",
             Platform::Darwin64 => {
-                "a Mach-O 64-bit dynamic library (.dylib; x86_64, arm64 or universal)"
+                "a Mach-O 64-bit dynamic library (.dylib; x86-64, arm64 or universal)"
             }
         }
     }
@@ -351,7 +351,7 @@ pub fn elf_link_needs(bytes: &[u8]) -> Result<LinkNeeds> {
 /// What [`check_binary`] found.
 #[derive(Debug, Clone)]
 pub struct BinaryInfo {
-    /// E.g. "ELF 64-bit x86-64 shared object", "PE32+ x86-64 DLL", "Mach-O universal (x86_64, arm64) dylib".
+    /// E.g. "ELF 64-bit x86-64 shared object", "PE32+ x86-64 DLL", "Mach-O universal (x86-64, arm64) dylib".
     pub format: String,
     /// linux64 only: what the dynamic linker must provide.
     pub link_needs: Option<LinkNeeds>,
