@@ -6,52 +6,123 @@
 //! real (non-zero) acceleration: the derivative at the initial state; it is compared like the
 //! others.
 //!
-//! Findings (measured, printed by the tests):
-//! * GEM-T1 8×8 (the shipped field, `data/earth_GEMT1.gfc`): residual 0.404e-6 … 3.264e-6 m/s²
-//!   (GM 3.98600436e14), 0.387e-6 … 3.145e-6 (GM 3.986004415e14), ≤ 3.8e-7 relative, smoothly
-//!   varying along the orbit. That is far above the evaluation's own error (≤ 1e-14 relative, see
-//!   `tests.rs`) and above the GM difference (1.38e-8 · 8.7 m/s² = 1.2e-7 m/s²): the reference
-//!   did not run GEM-T1.
-//! * The GRACE field GGM02C (200×200, μ = 3.986004415e14, R = 6378136.3 m; coefficients taken
-//!   from the JEOD repository's data, not shipped here) truncated to 8×8: residual
-//!   8.1e-9 … 1.29e-8 m/s² (1.5e-9 relative) with GM 3.986004415e14 and 1.28e-7 … 1.33e-7 with
-//!   3.98600436e14 — the latter is exactly the GM-difference signature. The reference's
-//!   `SIM_dyncomp/S_define` defines `JEOD_OVERRIDE_GGM02C_WITH_GEMT1` but includes
-//!   `earth_GGM05C_MET_RNP.sm`, whose switch is `JEOD_OVERRIDE_GGM05C_WITH_GEMT1`: the override
-//!   is inert and the reference ran **GGM05C** (μ = 3.986004415e14, R = 6378136.3 m). The
-//!   remaining 1e-8 is the GGM02C − GGM05C coefficient difference (≈1e-11 … 1e-10 normalised
-//!   at degree ≤ 8).
-//! * Therefore the reference's GM with harmonics on is 3.986004415e14 (the GGM05C header value,
-//!   the same as its point-mass cases), and C̄00 = 1.
-//! * RK4 stage question: the last derivative of a step is evaluated at y_n + h·k3, whose position
-//!   differs from y_{n+1} by ≈ h³·ȧ/12 ≈ 3e-8 m → ≈ 4e-14 m/s²; neither that nor the 60 s
-//!   precession/nutation refresh (≈1e-9 rad × |a_ns| ≈ 1e-11 m/s²) is visible under the 1e-8
-//!   field-difference floor. The t = 0 residual is no different from the others.
-//! * 7A (4×4 + Sun + Moon): residual 0.46e-6 … 1.11e-6 m/s² with GEM-T1 (similar with GGM02C) — the third-body
-//!   acceleration, as expected; not informative about gravity.
+//! Findings (measured, printed by the tests; 36 rows of 3B, 36 of 7A):
+//! * **GGM05C** (`data/earth_GGM05C.gfc`, the reference's field) truncated to 8×8, with the
+//!   file's own μ = 3.986004415e14 and R = 6378136.3 m and its C̄20 as given (zero-tide):
+//!   residual ≤ 3.38e-12 m/s² (3.9e-13 relative) at every row, 5.8e-15 at t = 0.
+//! * That 3e-12 is the Earth-orientation scheduling of the logged derivative, not the field:
+//!   a row's acceleration is the last derivative call of the step ending there (RK4 stage 4 at
+//!   t), which still uses the precession–nutation of the previous 60 s refresh, while the row's
+//!   logged T is already refreshed (≈1.7e-10 rad × the 1.5e-2 m/s² non-central part). With the
+//!   stage's T (our Earth orientation for the 60 s increment, the logged T otherwise) the
+//!   residual is ≤ 3.9e-14 m/s² (4.5e-15 relative): the stage-4 position y_n + h·k3 differs
+//!   from the logged y_{n+1} by ≈ h³·ȧ/12 ≈ 3e-8 m, ≈ 4e-14 m/s² through the gradient.
+//! * Tide system: the reference uses C̄20 as the file gives it. JEOD's GGM05C data carry
+//!   `tide_free = false` and `tide_free_delta = 4.173e-9`, but it adds the delta to C̄20 only
+//!   together with time-varying coefficient corrections (solid-body tides), which the NESC
+//!   runs do not have. Converting to tide-free (C̄20 + 4.173e-9) leaves ≥ 9.7e-8 m/s² at every
+//!   row, 3e4 × the as-given residual.
+//! * μ and R: the field's own. GEM-T1's μ (3.98600436e14) leaves 1.2e-7 m/s² (the 1.38e-8
+//!   relative μ difference); R = 6378137 m (WGS-84, GEM-T1's) leaves ≥ 2.4e-9 m/s².
+//! * Degree and order 8 exactly: 7×7 leaves ≥ 1.1e-5, 8×7 ≥ 7e-7, 10×10 ≥ 7.8e-6 m/s².
+//! * 7A (GGM05C 4×4 + Sun + Moon from DE405 with JEOD's μ, TT for TDB): ≤ 3.6e-12 m/s² with the
+//!   logged T, ≤ 3.9e-14 with the stage's T: the third-body model matches too.
+//! * **GEM-T1** (`data/earth_GEMT1.gfc`, the field the originating paper names) 8×8: residual
+//!   0.39e-6 … 3.26e-6 m/s², smoothly varying along the orbit, with either μ: the reference did
+//!   not run GEM-T1 (see README, "What we learned about the reference").
 
 use super::*;
-
-const GM_HEADER_GEMT1: f64 = 3.98600436e14;
-
+use crate::environment::ephemeris::Ephemeris;
+use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
+use crate::frames::earth_orientation::{EarthOrientation, PnCache, RnpMode};
+use crate::frames::time::TimeModel;
+use crate::math::{Mat3, Vec3};
 use crate::reference::refdata::RefRows as Table;
 
-/// Per row of `state` whose time is also in the Earth-orientation file: (time, |a − a_ref|,
-/// |a_ref|), J2000, where a = Tᵀ·a_fixed(T·r) from the evaluator.
-fn residuals(state: &str, g: &mut SphericalHarmonicGravity) -> Vec<(f64, f64, f64)> {
+const GM_HEADER_GEMT1: f64 = 3.98600436e14;
+/// JEOD's `tide_free_delta` of GGM05C (the permanent tide in its C̄20).
+const GGM05C_TIDE_FREE_DELTA: f64 = 4.173e-9;
+/// The reference's RK4 step, s.
+const H_S: f64 = 0.03125;
+
+fn ggm05c() -> GravityField {
+    let f = GravityField::from_gfc_file(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/earth_GGM05C.gfc"
+    ))
+    .unwrap();
+    assert_eq!(
+        (f.name.as_str(), f.max_degree, f.tide_system),
+        ("GGM05C", 360, TideSystem::ZeroTide)
+    );
+    assert_eq!((f.gm_m3_s2, f.radius_m), (REFERENCE_GM_M3_S2, 6378136.3));
+    f
+}
+
+/// Which J2000 → Earth-fixed matrix a row is evaluated with.
+#[derive(Clone, Copy, PartialEq)]
+enum Orientation {
+    /// The row's logged T.
+    Logged,
+    /// The T of the derivative call that produced the row's acceleration (RK4 stage 4 of the
+    /// step ending at the row, precession–nutation of the step start's 60 s refresh): the
+    /// logged T times our Earth orientation's increment between the two.
+    LastStage,
+}
+
+/// One row: time, position, logged acceleration and T for the chosen [`Orientation`].
+struct Row {
+    t: f64,
+    r: Vec3,
+    a_ref: Vec3,
+    t_j2000_to_fixed: Mat3,
+}
+
+/// The rows of `state` whose time is also in the Earth-orientation file.
+fn rows(state: &str, orientation: Orientation) -> Vec<Row> {
     let st = Table::test_file(state);
     let rnp = Table::test_file("RUN_6B_rnp_rows.csv");
+    let eo = EarthOrientation::new(TimeModel::nesc(), RnpMode::reference());
     let mut out = Vec::new();
     for i in 0..st.rows.len() {
         let t = st.get(i, "sys.exec.out.time");
         let Some(j) = rnp.find_time(t) else { continue };
-        let tm = rnp.mat(j, "earth.planet.pfix.state.rot.T_parent_this");
-        let r = st.vec(i, "vehicle.dyn_body.composite_body.state.trans.position");
-        let a_ref = st.vec(i, "vehicle.dyn_body.derivs.trans_accel");
-        let a = tm.transpose() * g.acceleration(&(tm * r));
-        out.push((t, (a - a_ref).norm(), a_ref.norm()));
+        let logged = rnp.mat(j, "earth.planet.pfix.state.rot.T_parent_this");
+        let tm = if orientation == Orientation::LastStage && t > 0.0 {
+            let mut cache = PnCache::default();
+            let at_row = eo.evaluate(t, &mut cache).t_j2000_to_fixed;
+            let in_step = eo.evaluate_in_step(t, t - H_S, &mut cache).t_j2000_to_fixed;
+            in_step * at_row.transpose() * logged
+        } else {
+            logged
+        };
+        out.push(Row {
+            t,
+            r: st.vec(i, "vehicle.dyn_body.composite_body.state.trans.position"),
+            a_ref: st.vec(i, "vehicle.dyn_body.derivs.trans_accel"),
+            t_j2000_to_fixed: tm,
+        });
     }
     out
+}
+
+/// Per row: (time, |a − a_ref|, |a_ref|), J2000, with a = Tᵀ·a_fixed(T·r) + `extra(row)`.
+fn residuals_with(
+    rows: &[Row],
+    g: &mut SphericalHarmonicGravity,
+    extra: impl Fn(&Row) -> Vec3,
+) -> Vec<(f64, f64, f64)> {
+    rows.iter()
+        .map(|row| {
+            let tm = &row.t_j2000_to_fixed;
+            let a = tm.transpose() * g.acceleration(&(tm * row.r)) + extra(row);
+            (row.t, (a - row.a_ref).norm(), row.a_ref.norm())
+        })
+        .collect()
+}
+
+fn residuals(rows: &[Row], g: &mut SphericalHarmonicGravity) -> Vec<(f64, f64, f64)> {
+    residuals_with(rows, g, |_| Vec3::zeros())
 }
 
 fn summary(label: &str, res: &[(f64, f64, f64)]) -> (f64, f64) {
@@ -65,103 +136,150 @@ fn summary(label: &str, res: &[(f64, f64, f64)]) -> (f64, f64) {
     (min, max)
 }
 
+fn evaluator(field: &GravityField, degree: usize, order: usize) -> SphericalHarmonicGravity {
+    SphericalHarmonicGravity::new(field, degree, order).unwrap()
+}
+
+/// The reference's field, as the simulation evaluates it (the file's μ, R and C̄20), at every
+/// 3B row. Bounds: the goal 1e-11 m/s² with the logged T (measured 3.38e-12); with
+/// the last stage's T, 1e-13 (measured 3.9e-14), which also shows what the 3e-12 is: every
+/// row but t = 0 improves by ≥ 20× (≥ 40× measured), while t = 0, where both matrices are the
+/// same, is at round-off (≤ 1e-14; 5.8e-15 measured).
+#[test]
+fn case_3b_rows_with_ggm05c() {
+    let field = ggm05c();
+    let mut g = evaluator(&field, 8, 8);
+    let logged = residuals(&rows("RUN_3B_state_rows.csv", Orientation::Logged), &mut g);
+    let stage = residuals(
+        &rows("RUN_3B_state_rows.csv", Orientation::LastStage),
+        &mut g,
+    );
+    assert_eq!(
+        logged.len(),
+        36,
+        "every 3B row has an Earth-orientation row"
+    );
+    for (a, b) in logged.iter().zip(&stage) {
+        println!(
+            "  3B GGM05C 8x8 t {:7.0} |Δa| logged T {:.3e}, last stage's T {:.3e} m/s² (rel {:.1e})",
+            a.0,
+            a.1,
+            b.1,
+            b.1 / b.2
+        );
+        if a.0 == 0.0 {
+            assert!(a.1 < 1e-14 && b.1 == a.1, "t = 0: {} {}", a.1, b.1);
+        } else {
+            assert!(a.1 > 20.0 * b.1, "t {}: {} vs {}", a.0, a.1, b.1);
+        }
+    }
+    let (_, max_logged) = summary("3B GGM05C 8x8, logged T", &logged);
+    let (_, max_stage) = summary("3B GGM05C 8x8, last stage's T", &stage);
+    assert!(max_logged < 1e-11, "{max_logged:e}");
+    assert!(max_stage < 1e-13, "{max_stage:e}");
+}
+
+/// What the reference does with the file's tide system, μ, R and truncation, decided by the
+/// 3B rows: each alternative is worse than the as-given evaluation at *every* row, by ≥ 100×
+/// its largest residual (measured: tide-free C̄20 ≥ 9.7e-8, GEM-T1's μ ≥ 1.2e-7, R = 6378137 m
+/// ≥ 2.4e-9, 7×7 / 8×7 / 10×10 ≥ 7e-7 m/s², against ≤ 3.9e-14).
+#[test]
+fn case_3b_rows_decide_tide_system_gm_radius_and_degree() {
+    let field = ggm05c();
+    let rows = rows("RUN_3B_state_rows.csv", Orientation::LastStage);
+    let (_, best) = summary(
+        "3B GGM05C 8x8 as given",
+        &residuals(&rows, &mut evaluator(&field, 8, 8)),
+    );
+    let with = |f: &dyn Fn(&mut GravityField)| {
+        let mut x = field.clone();
+        f(&mut x);
+        x
+    };
+    let alternatives: [(&str, GravityField, usize, usize); 6] = [
+        (
+            "C20 converted to tide-free (+ JEOD's tide_free_delta 4.173e-9)",
+            with(&|f| f.c[2][0] += GGM05C_TIDE_FREE_DELTA),
+            8,
+            8,
+        ),
+        (
+            "GEM-T1's μ 3.98600436e14",
+            with(&|f| f.gm_m3_s2 = GM_HEADER_GEMT1),
+            8,
+            8,
+        ),
+        ("R = 6378137 m", with(&|f| f.radius_m = 6378137.0), 8, 8),
+        ("7x7", field.clone(), 7, 7),
+        ("8x7", field.clone(), 8, 7),
+        ("10x10", field.clone(), 10, 10),
+    ];
+    for (label, f, n, m) in &alternatives {
+        let res = residuals(&rows, &mut evaluator(f, *n, *m));
+        let (min, _) = summary(&format!("3B GGM05C, {label}"), &res);
+        assert!(min > 100.0 * best, "{label}: {min:e} vs {best:e}");
+    }
+}
+
+/// 7A: GGM05C 4×4 plus the Sun and the Moon (DE405 positions, JEOD's μ, TT for TDB) at every
+/// row. Bounds as for 3B: 1e-11 with the logged T (measured 3.6e-12), 1e-13 with the last
+/// stage's (measured 3.9e-14); without the third bodies the residual is their ≈1e-6 m/s².
+#[test]
+fn case_7a_rows_with_ggm05c_sun_and_moon() {
+    let field = ggm05c();
+    let eph = Ephemeris::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/de405_1990_2060.bin"
+    ))
+    .unwrap();
+    let time = TimeModel::nesc();
+    let sun_moon = |row: &Row| {
+        let (sun, moon) = eph
+            .geocentric_sun_moon_positions_j2000(time.tdb_j2000_s(row.t))
+            .unwrap();
+        third_body_accel(&row.r, &sun, JEOD_GM_SUN_M3_S2)
+            + third_body_accel(&row.r, &moon, JEOD_GM_MOON_M3_S2)
+    };
+    let mut g = evaluator(&field, 4, 4);
+    for (orientation, label, bound) in [
+        (Orientation::Logged, "logged T", 1e-11),
+        (Orientation::LastStage, "last stage's T", 1e-13),
+    ] {
+        let rows = rows("RUN_7A_state_rows.csv", orientation);
+        assert_eq!(rows.len(), 36);
+        let (_, max) = summary(
+            &format!("7A GGM05C 4x4 + Sun + Moon, {label}"),
+            &residuals_with(&rows, &mut g, sun_moon),
+        );
+        assert!(max < bound, "{label}: {max:e}");
+        let (min, _) = summary(
+            &format!("7A GGM05C 4x4 alone, {label}"),
+            &residuals(&rows, &mut g),
+        );
+        assert!(min > 3e-7, "the third bodies are in the rows: {min:e}");
+    }
+}
+
 /// GEM-T1 8×8 against 3B, with both GMs. The residual is the coefficient-set difference between
-/// GEM-T1 and the reference's GGM05C (see the module documentation), not an evaluation error.
-/// Bounds: the measured maxima (3.264e-6, 3.145e-6 m/s²) rounded up to 3.5e-6 — a regression
-/// guard that would catch any change of the evaluation larger than ≈10 % of that difference —
-/// and the structural evidence: degrees 5–8 are really in the reference (the rms residual of
-/// 4×4 is 50× that of 8×8; bound 20×), and every row including t = 0 carries a logged
-/// acceleration.
+/// GEM-T1 and the reference's GGM05C, not an evaluation error. Bounds: the measured maxima
+/// (3.264e-6, 3.145e-6 m/s²) rounded up to 3.5e-6 — a regression guard that would catch any
+/// change of the evaluation larger than ≈10 % of that difference — and a minimum above 3e-7
+/// at every row (0.39e-6 measured), 1e4 × GGM05C's: GEM-T1 is not the reference's field.
 #[test]
 fn case_3b_rows_with_gemt1() {
     let field = GravityField::gemt1();
-    let st = Table::test_file("RUN_3B_state_rows.csv");
-    assert!(
-        st.vec(0, "vehicle.dyn_body.composite_body.state.trans.position")
-            .norm()
-            > 6.7e6
-    );
-    assert!(
-        st.vec(0, "vehicle.dyn_body.derivs.trans_accel").norm() > 8.0,
-        "t = 0 accel logged"
-    );
+    assert_eq!(field.tide_system, TideSystem::TideFree);
+    let rows = rows("RUN_3B_state_rows.csv", Orientation::Logged);
     for gm in [REFERENCE_GM_M3_S2, GM_HEADER_GEMT1] {
-        let mut g8 = SphericalHarmonicGravity::new(&field, 8, 8)
-            .unwrap()
-            .with_gm(gm);
-        let res = residuals("RUN_3B_state_rows.csv", &mut g8);
-        assert_eq!(res.len(), 36, "every 3B row has an Earth-orientation row");
+        let mut g8 = evaluator(&field, 8, 8).with_gm(gm);
+        let res = residuals(&rows, &mut g8);
         for (t, d, a) in &res {
             println!(
                 "  3B GEM-T1 8x8 GM {gm:e} t {t:7.0} |Δa| {d:.3e} m/s² (rel {:.2e})",
                 d / a
             );
         }
-        let (_, max8) = summary(&format!("3B GEM-T1 8x8 GM {gm:e}"), &res);
-        assert!(max8 < 3.5e-6, "{max8:e}");
-        let mut g4 = SphericalHarmonicGravity::new(&field, 4, 4)
-            .unwrap()
-            .with_gm(gm);
-        let res4 = residuals("RUN_3B_state_rows.csv", &mut g4);
-        summary(&format!("3B GEM-T1 4x4 GM {gm:e}"), &res4);
-        let rms = |v: &[(f64, f64, f64)]| {
-            (v.iter().map(|x| x.1 * x.1).sum::<f64>() / v.len() as f64).sqrt()
-        };
-        let ratio = rms(&res4) / rms(&res);
-        println!("3B GEM-T1 GM {gm:e}: rms residual 4x4 / 8x8 = {ratio:.1}");
-        assert!(ratio > 20.0, "degrees 5..8 are in the reference: {ratio}");
+        let (min8, max8) = summary(&format!("3B GEM-T1 8x8 GM {gm:e}"), &res);
+        assert!(max8 < 3.5e-6 && min8 > 3e-7, "{min8:e} … {max8:e}");
     }
-    // 7A: 4×4 plus Sun and Moon; the residual is the third-body acceleration (≈1e-6 m/s²).
-    let mut g = SphericalHarmonicGravity::new(&field, 4, 4)
-        .unwrap()
-        .with_gm(REFERENCE_GM_M3_S2);
-    let (min7, max7) = summary(
-        "7A GEM-T1 4x4 (residual = Sun + Moon)",
-        &residuals("RUN_7A_state_rows.csv", &mut g),
-    );
-    assert!(
-        min7 > 3e-7 && max7 < 3e-6,
-        "third-body sized: {min7:e} … {max7:e}"
-    );
-}
-
-/// The tight check, with the reference's own kind of field: set `SIXDOF_REFERENCE_GRAVITY_GFC`
-/// to a GRACE-era `.gfc` (GGM05C, or GGM02C as a proxy) to run it; skipped otherwise, because
-/// no such field is shipped. Measured with GGM02C (degree ≤ 36 extract): max 1.288e-8 m/s² with
-/// GM 3.986004415e14, 1.329e-7 with 3.98600436e14. Bounds: 2e-8 (the GGM02C measurement; GGM05C
-/// itself, being the reference's field, can only do better), and the wrong GM must be worse by
-/// ≥ 5× at every row (it is 10×: the residual then is the 1.2e-7 m/s² GM difference).
-#[test]
-fn case_3b_rows_with_reference_field() {
-    let Ok(path) = std::env::var("SIXDOF_REFERENCE_GRAVITY_GFC") else {
-        println!("SIXDOF_REFERENCE_GRAVITY_GFC not set: tight 3B check skipped");
-        return;
-    };
-    let field = GravityField::from_gfc_file(&path).unwrap();
-    let mut right = SphericalHarmonicGravity::new(&field, 8, 8)
-        .unwrap()
-        .with_gm(REFERENCE_GM_M3_S2);
-    let mut wrong = SphericalHarmonicGravity::new(&field, 8, 8)
-        .unwrap()
-        .with_gm(GM_HEADER_GEMT1);
-    let (r1, r2) = (
-        residuals("RUN_3B_state_rows.csv", &mut right),
-        residuals("RUN_3B_state_rows.csv", &mut wrong),
-    );
-    for (a, b) in r1.iter().zip(&r2) {
-        println!(
-            "  3B {} 8x8 t {:7.0} |Δa| GM .415: {:.3e}  GM .436: {:.3e} m/s²",
-            field.name, a.0, a.1, b.1
-        );
-        assert!(b.1 > 5.0 * a.1, "t {}: GM discrimination", a.0);
-    }
-    let (_, max) = summary(
-        &format!("3B {} 8x8 GM {REFERENCE_GM_M3_S2:e}", field.name),
-        &r1,
-    );
-    summary(
-        &format!("3B {} 8x8 GM {GM_HEADER_GEMT1:e}", field.name),
-        &r2,
-    );
-    assert!(max < 2e-8, "{max:e}");
 }
