@@ -2,7 +2,7 @@
 """Side-by-side timing against Basilisk (PyPI package `bsk`) on one shared scenario.
 
 Scenario: case 3B (ISS-like station, 400 000 kg, circular orbit, epoch 2007-11-20 00:00 UTC),
-GEM-T1 8x8 spherical harmonics with mu = 3.986004415e14 m^3/s^2 and R = 6378137 m, no other
+GGM05C 8x8 spherical harmonics with mu = 3.986004415e14 m^3/s^2 and R = 6378136.3 m, no other
 force or torque, RK4 at a fixed 0.03125 s step (32 Hz), 8 hours.
 
 * This project: `target/release/sixdof run --case 3B` (the CLI: includes process start, data
@@ -10,7 +10,7 @@ force or torque, RK4 at a fixed 0.03125 s step (32 Hz), 8 hours.
   master (`sixdof run --fmu target/fmu/SixDof.fmu`), or with `--fmpy` the FMU through fmpy.
 * Basilisk: `spacecraft.Spacecraft` (rigid hub with the case's mass and inertia, 6-DOF), one
   `GravBodyData` (central body, spherical harmonics from a file in Basilisk's own CSV format,
-  converted here from data/earth_GEMT1.gfc), `svIntegrators.svIntegratorRK4`, one task at
+  converted here from data/earth_GGM05C.gfc), `svIntegrators.svIntegratorRK4`, one task at
   0.03125 s. Basilisk needs the planet's attitude message for the harmonics: a
   `planetEphemeris.PlanetEphemeris` gives a constant-rate rotation about a fixed pole. Its pole,
   initial angle and rate are fitted to this project's own Earth-fixed frame (IAU-1976/1980
@@ -37,8 +37,9 @@ import time
 import numpy as np
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-MU = 3.986004415e14  # the project's (and the reference's) Earth mu with harmonics on
-RADIUS = 6378137.0  # GEM-T1
+FIELD = "earth_GGM05C.gfc"  # case 3B's field (the reference's)
+MU = 3.986004415e14  # GGM05C's mu, which the project (and the reference) evaluate it with
+RADIUS = 6378136.3  # GGM05C's normalisation radius
 STEP = 0.03125
 DEGREE = 8
 
@@ -113,7 +114,7 @@ def rotation_angle(m1, m2):
 
 
 def write_basilisk_gravity(gfc_path, out_path, degree):
-    """GEM-T1 (.gfc, fully normalised, 4-pi geodesy convention) to Basilisk's spherical-harmonics
+    """An ICGEM field (.gfc, fully normalised, 4-pi geodesy convention) to Basilisk's spherical-harmonics
     CSV: header `R, mu, sigma_mu, max degree, max order, normalized (1), ref lon, ref lat`, then
     `n, m, C, S` by non-decreasing degree. Basilisk's coefficients are fully normalised in the
     same convention (checked: its C20 alone reproduces the analytic J2 = -sqrt(5) C20
@@ -285,8 +286,8 @@ def main():
             b0 = planet_dcm_at_start(pole_ra, pole_dec, lst0, rate)
         frame_err0 = rotation_angle(b0, t0_ours)
 
-        grav_csv = os.path.join(tmp, "GEMT1_basilisk.csv")
-        write_basilisk_gravity(os.path.join(ROOT, "data", "earth_GEMT1.gfc"), grav_csv, DEGREE)
+        grav_csv = os.path.join(tmp, "field_basilisk.csv")
+        write_basilisk_gravity(os.path.join(ROOT, "data", FIELD), grav_csv, DEGREE)
         # Same field, same point: Basilisk's 8x8 at our Earth-fixed position, rotated to J2000
         # with our matrix, against our logged gravitational acceleration.
         a_bsk = t0_ours.T @ basilisk_field(grav_csv, vec(first, "gePosition_m"))
@@ -307,7 +308,7 @@ def main():
         d = best["r_final"] - r_ours
 
         steps = round(args.duration / STEP)
-        print(f"scenario: case 3B orbit and vehicle, GEM-T1 {DEGREE}x{DEGREE}, mu {MU}, R {RADIUS} m, "
+        print(f"scenario: case 3B orbit and vehicle, {FIELD} {DEGREE}x{DEGREE}, mu {MU}, R {RADIUS} m, "
               f"RK4 h = {STEP} s, {args.duration:g} s ({steps} steps); best of {args.repeat}")
         print(f"  field check at t=0: |a_basilisk - a_sixdof| = {np.linalg.norm(a_bsk - a_ours):.3e} m/s^2 "
               f"(|a| = {np.linalg.norm(a_ours):.6f})")

@@ -1,4 +1,5 @@
-//! Whole cases against independent references: the reference simulation's rows (6B, 9D, 10D),
+//! Whole cases against independent references: the reference simulation's rows (3B, 6B, 7A,
+//! 9D, 10D; and the GLASS configuration 3B-egm2008 against the 3B rows),
 //! the linear gravity-gradient libration theory (10A, 10C), decoupling (9C vs 9A) and an
 //! adaptive high-order run (case 4 integration error). The libration theory lives in
 //! `sixdof::verify::libration`, shared with `sixdof verify`.
@@ -55,6 +56,54 @@ fn case_6b_matches_reference_trajectory_and_drag() {
         assert!(rel < 0.01, "t = {t}: drag {ours} vs {theirs} ({rel:.2e})");
     }
     eprintln!("6B: drag acceleration max relative difference {worst:.3e}");
+}
+
+/// The goals of issue 16 for the harmonics cases on the reference's field (GGM05C), against
+/// every reference row. (The same bounds as `sixdof verify`'s goals for 3B and 7A.)
+const GOAL_3B_POSITION_M: f64 = 1e-5;
+const GOAL_3B_VELOCITY_M_S: f64 = 1e-8;
+const GOAL_7A_POSITION_M: f64 = 1e-4;
+
+#[test]
+fn case_3b_matches_reference_rows() {
+    let reference = rows("3B");
+    let e = reference_errors(&run(&scenario::case("3B").unwrap()), &reference).unwrap();
+    assert_eq!(e.time.len(), reference.rows.len(), "every row matched");
+    let (dr, dv) = (max(&e.position_m), max(&e.velocity_m_s));
+    eprintln!(
+        "3B: {} rows, max |dr| = {dr:.3e} m, max |dv| = {dv:.3e} m/s",
+        e.time.len()
+    );
+    assert!(dr < GOAL_3B_POSITION_M, "max |dr| {dr}");
+    assert!(dv < GOAL_3B_VELOCITY_M_S, "max |dv| {dv}");
+}
+
+#[test]
+fn case_7a_matches_reference_rows() {
+    let reference = rows("7A");
+    let e = reference_errors(&run(&scenario::case("7A").unwrap()), &reference).unwrap();
+    assert_eq!(e.time.len(), reference.rows.len(), "every row matched");
+    let (dr, dv) = (max(&e.position_m), max(&e.velocity_m_s));
+    eprintln!(
+        "7A: {} rows, max |dr| = {dr:.3e} m, max |dv| = {dv:.3e} m/s",
+        e.time.len()
+    );
+    assert!(dr < GOAL_7A_POSITION_M, "max |dr| {dr}");
+}
+
+/// The GLASS configuration (EGM2008 8×8 for 3B; the seed paper reports ≈10 m against the NESC
+/// simulations): against the 3B rows it lands metres away, the field difference alone
+/// (measured 2.1 m; the rest of the paper's figure is its simplified Earth orientation). A
+/// documented comparison, not a goal: the bounds say "metres, a fifth of 10 m", so that the
+/// case keeps showing what the field explains.
+#[test]
+fn case_3b_egm2008_lands_metres_from_the_3b_rows() {
+    let sc = scenario::case("3B-egm2008").unwrap();
+    assert_eq!(sc.gravity.field, "earth_EGM2008_120.gfc");
+    let e = reference_errors(&run(&sc), &rows("3B")).unwrap();
+    let dr = max(&e.position_m);
+    eprintln!("3B-egm2008 vs the 3B rows: max |dr| = {dr:.3e} m");
+    assert!(dr > 1.0 && dr < 4.0, "max |dr| {dr}");
 }
 
 #[test]

@@ -20,10 +20,10 @@ fn tmp(name: &str) -> std::path::PathBuf {
     std::env::temp_dir().join(format!("sixdof-verify-cli-{}-{name}", std::process::id()))
 }
 
-/// 3B through the FMU: the reference rows ran GGM05C, so the position check fails as a known
-/// discrepancy (FAIL*, shown with its note) and the exit status stays 0; the report is written.
+/// 3B through the FMU on the reference's field (GGM05C): the position check passes, no check
+/// fails (FAIL or FAIL*), the exit status is 0 and the report is written.
 #[test]
-fn verify_3b_through_the_fmu_marks_the_known_discrepancy() {
+fn verify_3b_through_the_fmu_passes() {
     let fmu = fmu_common::fmu_path().display().to_string();
     let out = tmp("3b");
     let (ok, stdout, stderr) = sixdof(&[
@@ -41,14 +41,16 @@ fn verify_3b_through_the_fmu_marks_the_known_discrepancy() {
         .lines()
         .find(|l| l.starts_with("3B") && l.contains("J2000 position vs reference rows"))
         .unwrap_or_else(|| panic!("{stdout}"));
-    assert!(
-        line.contains("FAIL*") && line.contains("reference used GGM05C; GEM-T1 shipped"),
-        "{line}"
-    );
+    assert!(line.contains(" pass ") && !line.contains("FAIL"), "{line}");
     assert!(
         stdout.contains("0 FAIL,") && stdout.contains("exit status 0"),
         "{stdout}"
     );
+    let failing: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("3B") && l.contains("FAIL"))
+        .collect();
+    assert!(failing.is_empty(), "{failing:?}");
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert!(html.contains("id=\"case-3B\"") && html.contains("<svg"));
     std::fs::remove_dir_all(&out).unwrap();

@@ -430,8 +430,9 @@ mod tests {
 
     #[test]
     fn comm_step_lands_on_switch_times() {
+        // 6C's burn 1000–1048 s: the largest divisor of 60 s that both are multiples of.
         let sc = scenario::case("6C").unwrap();
-        assert_eq!(choose_comm_step(&sc, true).unwrap(), 1.0);
+        assert_eq!(choose_comm_step(&sc, true).unwrap(), 4.0);
         assert_eq!(choose_comm_step(&sc, false).unwrap(), 60.0);
         let sc = scenario::case("9D").unwrap();
         assert_eq!(choose_comm_step(&sc, true).unwrap(), 20.0);

@@ -138,7 +138,8 @@ pub enum Scheduling {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct EarthSpec {
-    /// μ of the point-mass Earth (and of the central term unless the field's own is chosen).
+    /// μ of the point-mass Earth. With spherical harmonics the field's own μ is used (as the
+    /// reference does), unless `gravity.gm = "earth"` selects this one.
     pub mu_m3_s2: f64,
     pub scheduling: Scheduling,
     /// Interval of the precession–nutation refresh in reference scheduling, seconds.
@@ -262,12 +263,29 @@ pub enum GravityModelKind {
     SphericalHarmonics,
 }
 
+/// Which μ the spherical-harmonics field is evaluated with (central term and harmonics alike).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FieldGm {
+    /// The field file's own `earth_gravity_constant` (with its own `radius`), as the reference
+    /// evaluates a field: GGM05C's is 3.986004415e14, GEM-T1's 3.98600436e14.
+    Field,
+    /// The scenario's `earth.mu_m3_s2` (the radius stays the field's).
+    Earth,
+}
+
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GravitySpec {
     pub model: GravityModelKind,
-    /// ICGEM file name (looked up in the data directory) for spherical harmonics.
+    /// ICGEM file for spherical harmonics: a name relative to the data directory (the CLI's
+    /// `data/`, the FMU's `resources/`) or an absolute path. The NESC harmonics cases use the
+    /// reference's field, `earth_GGM05C.gfc`; `earth_GEMT1.gfc` is the field the originating
+    /// paper names. Coefficients are used as the file gives them, whatever its `tide_system`
+    /// (the reference applies no permanent-tide conversion; see the gravity module).
     pub field: String,
+    /// μ of the field evaluation (default: the field's own).
+    pub gm: FieldGm,
     pub degree: usize,
     pub order: usize,
     /// Gravity-gradient torque on the vehicle.
@@ -284,7 +302,8 @@ impl Default for GravitySpec {
     fn default() -> Self {
         Self {
             model: GravityModelKind::PointMass,
-            field: "earth_GEMT1.gfc".into(),
+            field: "earth_GGM05C.gfc".into(),
+            gm: FieldGm::Field,
             degree: 0,
             order: 0,
             gravity_gradient_torque: false,
@@ -626,6 +645,7 @@ pub const CASES: &[(&str, &str)] = &[
     ("2", include_str!("../../cases/2.toml")),
     ("3A", include_str!("../../cases/3A.toml")),
     ("3B", include_str!("../../cases/3B.toml")),
+    ("3B-egm2008", include_str!("../../cases/3B-egm2008.toml")),
     ("4", include_str!("../../cases/4.toml")),
     ("5A", include_str!("../../cases/5A.toml")),
     ("5B", include_str!("../../cases/5B.toml")),
@@ -673,8 +693,9 @@ mod tests {
             let sc = case(id).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(sc.name, *id);
         }
-        // The book's 27 rows (1 … 10D and FULL), 8A/8B-station, closed-loop (issue 10).
-        assert_eq!(CASES.len(), 30);
+        // The book's 27 rows (1 … 10D and FULL), 8A/8B-station, closed-loop (issue 10),
+        // 3B-egm2008 (issue 16).
+        assert_eq!(CASES.len(), 31);
     }
 
     #[test]

@@ -23,7 +23,7 @@ use crate::sim::dynamics::{
 use crate::sim::integrator::{rk4_step, BulirschStoer};
 use crate::sim::outputs::Outputs;
 use crate::sim::scenario::{
-    AtmosphereModelKind, GravityModelKind, IntegratorKind, LoadFrame, LoadKind, Scenario,
+    AtmosphereModelKind, FieldGm, GravityModelKind, IntegratorKind, LoadFrame, LoadKind, Scenario,
     ScenarioError, Scheduling, ThirdBodyGm,
 };
 use std::path::{Path, PathBuf};
@@ -258,10 +258,14 @@ impl Simulation {
                 let path = data.file(&g.field);
                 let field =
                     GravityField::from_gfc_file(&path).map_err(|e| data_err(e.to_string()))?;
-                // The reference evaluates the field with the point-mass μ (see gravity module).
+                // The reference evaluates a field with its own μ and R (see the gravity module).
+                let gm = match g.gm {
+                    FieldGm::Field => field.gm_m3_s2,
+                    FieldGm::Earth => sc.earth.mu_m3_s2,
+                };
                 let evaluator = |degree, order| {
                     SphericalHarmonicGravity::new(&field, degree, order)
-                        .map(|sh| sh.with_gm(sc.earth.mu_m3_s2))
+                        .map(|sh| sh.with_gm(gm))
                         .map_err(|e| data_err(format!("{}: {e}", path.display())))
                 };
                 let truncated = g.gravity_gradient_torque
@@ -314,7 +318,9 @@ impl Simulation {
             .enabled
             .then(|| sc.drag.cd * sc.drag.area_m2 / sc.vehicle.mass_kg);
         let models = Models {
-            mu: sc.earth.mu_m3_s2,
+            // The Earth's central μ: the field's when harmonics are on (outputs and the
+            // central-field torque use the same μ as the gravity).
+            mu: harmonics.as_ref().map_or(sc.earth.mu_m3_s2, |h| h.gm()),
             mp,
             time,
             earth: EarthOrientation::new(time, mode),
@@ -1030,9 +1036,39 @@ mod tests {
         let sc = crate::sim::scenario::case("3B").unwrap();
         let err = Simulation::new(&sc, &DataDir(PathBuf::from("/nonexistent"))).unwrap_err();
         assert!(
-            err.to_string().contains("/nonexistent/earth_GEMT1.gfc"),
+            err.to_string().contains("/nonexistent/earth_GGM05C.gfc"),
             "{err}"
         );
+    }
+
+    /// The field is evaluated with its own μ (the reference's rule) unless `gravity.gm =
+    /// "earth"` picks the scenario's; the radius is always the field's. The Earth μ of the
+    /// outputs and the central torque is the same μ.
+    #[test]
+    fn field_gm_selects_the_mu_of_the_harmonics() {
+        let data = DataDir::default_for_cli();
+        let mu_of = |field: &str, gm: FieldGm| {
+            let mut sc = crate::sim::scenario::case("3B").unwrap();
+            sc.gravity.field = field.into();
+            sc.gravity.gm = gm;
+            let sim = Simulation::new(&sc, &data).unwrap();
+            let h = sim.scratch.harmonics.as_ref().unwrap();
+            assert_eq!(sim.models.mu, h.gm());
+            (h.gm(), h.radius())
+        };
+        let earth = crate::environment::gravity::REFERENCE_GM_M3_S2;
+        assert_eq!(
+            mu_of("earth_GEMT1.gfc", FieldGm::Field),
+            (3.98600436e14, 6378137.0)
+        );
+        assert_eq!(mu_of("earth_GEMT1.gfc", FieldGm::Earth), (earth, 6378137.0));
+        assert_eq!(
+            mu_of("earth_GGM05C.gfc", FieldGm::Field),
+            (earth, 6378136.3)
+        );
+        // Point mass: the scenario's μ.
+        let sim = Simulation::new(&crate::sim::scenario::case("2").unwrap(), &data).unwrap();
+        assert_eq!(sim.models.mu, earth);
     }
 
     /// Gravity-gradient torque of FULL at t = 0 with the given gradient degree and order.
