@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{7c667f3e-8172-53c3-2f85-5bd92bfd1020}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{780380a5-1899-c231-2409-e635ac2810a4}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -58,6 +58,9 @@
     </ScalarVariable>
     <ScalarVariable name="scenarioFile" valueReference="2" description="Path of a scenario TOML file; overrides case when non-empty" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="gravityField" valueReference="3" description="ICGEM gravity-field file of the spherical harmonics: a name in the FMU's resources (earth_GGM05C.gfc, the reference's; earth_GEMT1.gfc, the originating paper's; earth_EGM2008_120.gfc) or an absolute path (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <String start="earth_GGM05C.gfc"/>
     </ScalarVariable>
     <ScalarVariable name="initialPositionEi_m_X" valueReference="10" description="Initial CoM position, J2000, X (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="-4292653.41"/>
@@ -281,7 +284,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
@@ -316,9 +318,9 @@
       <Unknown index="73"/>
       <Unknown index="74"/>
       <Unknown index="75"/>
+      <Unknown index="76"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
@@ -353,6 +355,7 @@
       <Unknown index="73"/>
       <Unknown index="74"/>
       <Unknown index="75"/>
+      <Unknown index="76"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

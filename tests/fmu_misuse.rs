@@ -315,6 +315,32 @@ fn unknown_case_and_invalid_scenario() {
         .is_err());
     assert_logged(n, &["cannot read scenario file '/nonexistent/x.toml'"]);
 
+    // A gravity field that is not there: refused when set, naming the resolved path.
+    for (k, field) in ["earth_JGM3.gfc", "/nonexistent/f.gfc", ""]
+        .iter()
+        .enumerate()
+    {
+        let n = format!("misuse-gravity-field-{k}");
+        let mut inst = instantiated(&n);
+        assert!(matches!(
+            inst.set_string(&[vr("gravityField")], &[CString::new(*field).unwrap()]),
+            Err(Fmi2Error::Error)
+        ));
+        let shown = if field.starts_with('/') {
+            field.to_string()
+        } else {
+            format!("resources/{field}")
+        };
+        assert_logged(
+            &n,
+            &[
+                &format!("fmi2SetString: gravityField (vr 3) = '{field}': no gravity-field file"),
+                &shown,
+                "an absolute path is taken as is",
+            ],
+        );
+    }
+
     // Simulation::new / scenario validation errors surface at fmi2ExitInitializationMode.
     let n = "misuse-scenario-invalid";
     let mut inst = instantiated(n);

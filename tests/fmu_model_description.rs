@@ -30,6 +30,8 @@ fn packaged_fmu_layout() {
         "modelDescription.xml",
         "binaries/linux64/SixDof.so",
         "resources/earth_GEMT1.gfc",
+        "resources/earth_GGM05C.gfc",
+        "resources/earth_EGM2008_120.gfc",
         "resources/iau1980_nutation.csv",
         "resources/cases/2.toml",
         "resources/cases/9D.toml",

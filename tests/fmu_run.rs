@@ -65,7 +65,7 @@ fn case_2_with_small_communication_steps_is_bit_identical() {
 fn scheduled_loads_through_inputs_are_bit_identical() {
     for case in ["9A", "9B", "9C", "9D", "6C", "6D"] {
         let lib = library_rows(case);
-        // 1 s lands on every switch time (1000, 1048, 1093, 2000 s).
+        // 1 s lands on every switch time (1000, 1048, 2000 s).
         let fmu = through_fmu(case, true, Some(1.0));
         assert_bit_identical(case, &fmu, &lib);
     }
@@ -140,5 +140,68 @@ fn model_rich_cases_for_an_hour_are_bit_identical() {
         )
         .unwrap_or_else(|e| panic!("case {case} through the FMU: {e:#}"));
         assert_bit_identical(case, &fmu, &lib);
+    }
+}
+
+/// The `gravityField` parameter switches the field of a case: 3B with GEM-T1 (the field the
+/// originating paper names), by its name in the FMU's resources and by an absolute path, is
+/// bit-identical to the library running the scenario with `gravity.field` set likewise, and
+/// differs from 3B's default GGM05C run.
+#[test]
+fn gravity_field_parameter_selects_the_field() {
+    use fmi::fmi2::instance::{CoSimulation, Common};
+    use std::ffi::CString;
+    let f = fmu_common::fmu();
+    let vr = |n: &str| f.vr(n).unwrap();
+    let stop = 1800.0;
+    let library = |field: &str| {
+        let mut sc = scenario::case("3B").unwrap();
+        sc.run.duration_s = stop;
+        sc.gravity.field = field.into();
+        let rows = Simulation::new(&sc, &DataDir::default_for_cli())
+            .unwrap()
+            .run(|_| {})
+            .unwrap();
+        rows.last().unwrap().r_j2000_m
+    };
+    let gemt1 = library("earth_GEMT1.gfc");
+    let ggm05c = library("earth_GGM05C.gfc");
+    let diff = (0..3)
+        .map(|i| (gemt1[i] - ggm05c[i]).abs())
+        .fold(0.0, f64::max);
+    assert!(diff > 1e-2, "the fields differ at 1800 s by {diff} m only");
+    let absolute = DataDir::default_for_cli()
+        .file("earth_GEMT1.gfc")
+        .display()
+        .to_string();
+    for (k, field) in ["earth_GEMT1.gfc", absolute.as_str()].iter().enumerate() {
+        let mut inst = f.instantiate(&format!("gravity-field-{k}"), false).unwrap();
+        Common::setup_experiment(&mut inst, None, 0.0, Some(stop)).unwrap();
+        Common::enter_initialization_mode(&mut inst).unwrap();
+        inst.set_string(&[vr("case")], &[CString::new("3B").unwrap()])
+            .unwrap();
+        let mut got = [CString::default()];
+        inst.get_string(&[vr("gravityField")], &mut got).unwrap();
+        assert_eq!(
+            got[0].to_str().unwrap(),
+            "earth_GGM05C.gfc",
+            "3B's own field"
+        );
+        inst.set_string(&[vr("gravityField")], &[CString::new(*field).unwrap()])
+            .unwrap();
+        Common::exit_initialization_mode(&mut inst).unwrap();
+        inst.get_string(&[vr("gravityField")], &mut got).unwrap();
+        assert_eq!(got[0].to_str().unwrap(), *field);
+        let mut t = 0.0;
+        while t < stop {
+            inst.do_step(t, 60.0, true).unwrap();
+            t += 60.0;
+        }
+        let vrs = ["eiPosition_m_X", "eiPosition_m_Y", "eiPosition_m_Z"].map(vr);
+        let mut r = [0.0; 3];
+        inst.get_real(&vrs, &mut r).unwrap();
+        for i in 0..3 {
+            assert_eq!(r[i].to_bits(), gemt1[i].to_bits(), "{field}: component {i}");
+        }
     }
 }

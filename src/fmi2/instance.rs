@@ -379,6 +379,10 @@ impl Instance {
             out.push(match v.access {
                 Access::Case => self.params.case.clone(),
                 Access::ScenarioFile => self.params.scenario_file.clone(),
+                Access::GravityField => match self.params.overrides.get(vr) {
+                    Some(Value::String(x)) if !self.params_from_sim() => x.clone(),
+                    _ => self.scenario_value(f, v)?.gravity.field.clone(),
+                },
                 _ => unreachable!("string variable with non-string access"),
             });
         }
@@ -510,6 +514,18 @@ impl Instance {
                     load_scenario_file(s)
                         .map_err(|e| Failure::error(format!("{f}: {} (vr {vr}): {e}", v.name)))?;
                 }
+                Access::GravityField => {
+                    // Resolved as the simulation will: against the resources, unless absolute.
+                    let path = self.data_dir.file(s);
+                    if s.is_empty() || !path.is_file() {
+                        return Err(Failure::error(format!(
+                            "{f}: {} (vr {vr}) = '{s}': no gravity-field file {} (a name is looked up in the FMU's resources/ folder {}, an absolute path is taken as is)",
+                            v.name,
+                            path.display(),
+                            self.data_dir.0.display()
+                        )));
+                    }
+                }
                 _ => {}
             }
             vars.push(v);
@@ -518,6 +534,9 @@ impl Instance {
             match v.access {
                 Access::Case => self.params.case = s.clone(),
                 Access::ScenarioFile => self.params.scenario_file = s.clone(),
+                Access::GravityField => {
+                    self.params.overrides.insert(v.vr, Value::String(s.clone()));
+                }
                 _ => unreachable!("string variable with non-string access"),
             }
         }

@@ -8,6 +8,7 @@
 //! * Inputs are the external loads of [`crate::sim::simulation::ExternalInputs`] (body force, body
 //!   torque, J2000 force; through the CoM, held constant over each `fmi2DoStep`).
 //! * Parameters select the scenario (`case` or `scenarioFile`) and override its main values
+//!   (including the gravity-field file, `gravityField`)
 //!   when set before the end of initialization. A scenario-value parameter that was never set
 //!   keeps the value of the selected scenario; its declared start value is that of the default
 //!   case [`DEFAULT_CASE`].
@@ -34,6 +35,7 @@ pub const INPUT_VR_BASE: u32 = 100;
 /// Value references of the special parameters.
 pub const VR_CASE: u32 = 1;
 pub const VR_SCENARIO_FILE: u32 = 2;
+pub const VR_GRAVITY_FIELD: u32 = 3;
 pub const VR_INTERNAL_LOADS: u32 = 59;
 /// DefaultExperiment of the generated model description.
 pub const DEFAULT_STOP_TIME: f64 = 28_800.0;
@@ -112,6 +114,8 @@ pub enum Access {
     Case,
     /// The `scenarioFile` string parameter.
     ScenarioFile,
+    /// The `gravityField` string parameter: the scenario's `gravity.field`.
+    GravityField,
     /// The `internalLoads` boolean parameter.
     InternalLoads,
 }
@@ -141,6 +145,7 @@ impl Variable {
             Access::Boolean { get, .. } => Some(Value::Boolean(get(sc))),
             Access::Case => Some(Value::String(DEFAULT_CASE.into())),
             Access::ScenarioFile => Some(Value::String(String::new())),
+            Access::GravityField => Some(Value::String(sc.gravity.field.clone())),
             Access::InternalLoads => Some(Value::Boolean(true)),
         }
     }
@@ -287,6 +292,16 @@ fn build_table() -> Vec<Variable> {
             unit: None,
             description: "Path of a scenario TOML file; overrides case when non-empty",
             access: Access::ScenarioFile,
+        },
+        Variable {
+            vr: VR_GRAVITY_FIELD,
+            name: "gravityField",
+            ty: VarType::String,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: "ICGEM gravity-field file of the spherical harmonics: a name in the FMU's resources (earth_GGM05C.gfc, the reference's; earth_GEMT1.gfc, the originating paper's; earth_EGM2008_120.gfc) or an absolute path (overrides the scenario when set)",
+            access: Access::GravityField,
         },
         real_param!(10, "initialPositionEi_m_X", "m", "Initial CoM position, J2000, X (overrides the scenario when set)", |s| s.orbit.position_j2000_m[0]),
         real_param!(11, "initialPositionEi_m_Y", "m", "Initial CoM position, J2000, Y (overrides the scenario when set)", |s| s.orbit.position_j2000_m[1]),
@@ -484,6 +499,7 @@ pub fn apply_overrides(
                 set(&mut sc, *x).map_err(|e| format!("{}: {e}", v.name))?
             }
             (Access::Boolean { set, .. }, Value::Boolean(x)) => set(&mut sc, *x),
+            (Access::GravityField, Value::String(x)) => sc.gravity.field = x.clone(),
             _ => return Err(format!("{} cannot take the value {val:?}", v.name)),
         }
     }
