@@ -132,10 +132,6 @@ impl RefRows {
     pub(crate) fn mat(&self, row: usize, prefix: &str) -> Mat3 {
         self.mat_in(&self.rows[row], prefix)
     }
-    /// Row index of simulation time `t`, if logged.
-    pub(crate) fn find_time(&self, t: f64) -> Option<usize> {
-        (0..self.rows.len()).find(|&i| self.get(i, "sys.exec.out.time") == t)
-    }
 }
 
 /// Column prefixes of the reference body state.

@@ -6,6 +6,8 @@
 //!   tests: [`GravityField::gemt1`].
 //! * [`harmonics`]: [`SphericalHarmonicGravity`], a precomputed, allocation-free evaluator of the
 //!   potential, acceleration and gravity-gradient tensor (Pines' non-singular formulation).
+//! * [`row_check`]: a field evaluated at the reference simulation's logged rows (the residual
+//!   `sixdof verify` and the tests report).
 //!
 //! # Which field, GM, radius and tide system the reference used (measured, `reference_check.rs`)
 //!
@@ -28,6 +30,7 @@
 
 pub mod harmonics;
 pub mod icgem;
+pub mod row_check;
 
 #[cfg(test)]
 mod reference_check;

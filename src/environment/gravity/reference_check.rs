@@ -1,4 +1,5 @@
-//! Validation of the whole field evaluation against the reference rows, without a simulation.
+//! Validation of the whole field evaluation against the reference rows, without a simulation
+//! ([`super::row_check`]).
 //!
 //! Case 3B (station, 8×8 harmonics, no other force) logs the J2000 position and the total J2000
 //! acceleration at every row; the 6B Earth-orientation rows give T (v_fixed = T·v_J2000) at the
@@ -31,19 +32,18 @@
 //!   0.39e-6 … 3.26e-6 m/s², smoothly varying along the orbit, with either μ: the reference did
 //!   not run GEM-T1 (see README, "What we learned about the reference").
 
+use super::row_check::{field_residuals, RowOrientation};
 use super::*;
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
-use crate::frames::earth_orientation::{EarthOrientation, PnCache, RnpMode};
+use crate::frames::earth_orientation::{EarthOrientation, RnpMode};
 use crate::frames::time::TimeModel;
-use crate::math::{Mat3, Vec3};
+use crate::math::Vec3;
 use crate::reference::refdata::RefRows as Table;
 
 const GM_HEADER_GEMT1: f64 = 3.98600436e14;
 /// JEOD's `tide_free_delta` of GGM05C (the permanent tide in its C̄20).
 const GGM05C_TIDE_FREE_DELTA: f64 = 4.173e-9;
-/// The reference's RK4 step, s.
-const H_S: f64 = 0.03125;
 
 fn ggm05c() -> GravityField {
     let f = GravityField::from_gfc_file(concat!(
@@ -59,70 +59,39 @@ fn ggm05c() -> GravityField {
     f
 }
 
-/// Which J2000 → Earth-fixed matrix a row is evaluated with.
-#[derive(Clone, Copy, PartialEq)]
-enum Orientation {
-    /// The row's logged T.
-    Logged,
-    /// The T of the derivative call that produced the row's acceleration (RK4 stage 4 of the
-    /// step ending at the row, precession–nutation of the step start's 60 s refresh): the
-    /// logged T times our Earth orientation's increment between the two.
-    LastStage,
-}
+const LOGGED: RowOrientation = RowOrientation::Logged;
 
-/// One row: time, position, logged acceleration and T for the chosen [`Orientation`].
-struct Row {
-    t: f64,
-    r: Vec3,
-    a_ref: Vec3,
-    t_j2000_to_fixed: Mat3,
-}
-
-/// The rows of `state` whose time is also in the Earth-orientation file.
-fn rows(state: &str, orientation: Orientation) -> Vec<Row> {
-    let st = Table::test_file(state);
-    let rnp = Table::test_file("RUN_6B_rnp_rows.csv");
-    let eo = EarthOrientation::new(TimeModel::nesc(), RnpMode::reference());
-    let mut out = Vec::new();
-    for i in 0..st.rows.len() {
-        let t = st.get(i, "sys.exec.out.time");
-        let Some(j) = rnp.find_time(t) else { continue };
-        let logged = rnp.mat(j, "earth.planet.pfix.state.rot.T_parent_this");
-        let tm = if orientation == Orientation::LastStage && t > 0.0 {
-            let mut cache = PnCache::default();
-            let at_row = eo.evaluate(t, &mut cache).t_j2000_to_fixed;
-            let in_step = eo.evaluate_in_step(t, t - H_S, &mut cache).t_j2000_to_fixed;
-            in_step * at_row.transpose() * logged
-        } else {
-            logged
-        };
-        out.push(Row {
-            t,
-            r: st.vec(i, "vehicle.dyn_body.composite_body.state.trans.position"),
-            a_ref: st.vec(i, "vehicle.dyn_body.derivs.trans_accel"),
-            t_j2000_to_fixed: tm,
-        });
+/// The last RK stage's T with the reference's schedule (60 s precession–nutation refresh) and
+/// RK4 step.
+fn last_stage() -> RowOrientation {
+    RowOrientation::LastStage {
+        earth: EarthOrientation::new(TimeModel::nesc(), RnpMode::reference()),
+        step_s: 0.03125,
     }
-    out
 }
 
-/// Per row: (time, |a − a_ref|, |a_ref|), J2000, with a = Tᵀ·a_fixed(T·r) + `extra(row)`.
+/// Per row of `state` with an Earth-orientation row: (time, |a − a_ref|, |a_ref|), J2000, with
+/// a = Tᵀ·a_fixed(T·r) + `extra(t, r)`.
 fn residuals_with(
-    rows: &[Row],
+    state: &str,
+    orientation: RowOrientation,
     g: &mut SphericalHarmonicGravity,
-    extra: impl Fn(&Row) -> Vec3,
+    extra: impl Fn(f64, &Vec3) -> Vec3,
 ) -> Vec<(f64, f64, f64)> {
-    rows.iter()
-        .map(|row| {
-            let tm = &row.t_j2000_to_fixed;
-            let a = tm.transpose() * g.acceleration(&(tm * row.r)) + extra(row);
-            (row.t, (a - row.a_ref).norm(), row.a_ref.norm())
-        })
+    let rnp = Table::test_file("RUN_6B_rnp_rows.csv");
+    field_residuals(&Table::test_file(state), &rnp, g, orientation, extra)
+        .unwrap()
+        .iter()
+        .map(|x| (x.t_s, x.residual_m_s2, x.accel_m_s2))
         .collect()
 }
 
-fn residuals(rows: &[Row], g: &mut SphericalHarmonicGravity) -> Vec<(f64, f64, f64)> {
-    residuals_with(rows, g, |_| Vec3::zeros())
+fn residuals(
+    state: &str,
+    orientation: RowOrientation,
+    g: &mut SphericalHarmonicGravity,
+) -> Vec<(f64, f64, f64)> {
+    residuals_with(state, orientation, g, |_, _| Vec3::zeros())
 }
 
 fn summary(label: &str, res: &[(f64, f64, f64)]) -> (f64, f64) {
@@ -149,11 +118,8 @@ fn evaluator(field: &GravityField, degree: usize, order: usize) -> SphericalHarm
 fn case_3b_rows_with_ggm05c() {
     let field = ggm05c();
     let mut g = evaluator(&field, 8, 8);
-    let logged = residuals(&rows("RUN_3B_state_rows.csv", Orientation::Logged), &mut g);
-    let stage = residuals(
-        &rows("RUN_3B_state_rows.csv", Orientation::LastStage),
-        &mut g,
-    );
+    let logged = residuals("RUN_3B_state_rows.csv", LOGGED, &mut g);
+    let stage = residuals("RUN_3B_state_rows.csv", last_stage(), &mut g);
     assert_eq!(
         logged.len(),
         36,
@@ -186,10 +152,10 @@ fn case_3b_rows_with_ggm05c() {
 #[test]
 fn case_3b_rows_decide_tide_system_gm_radius_and_degree() {
     let field = ggm05c();
-    let rows = rows("RUN_3B_state_rows.csv", Orientation::LastStage);
+    let rows = "RUN_3B_state_rows.csv";
     let (_, best) = summary(
         "3B GGM05C 8x8 as given",
-        &residuals(&rows, &mut evaluator(&field, 8, 8)),
+        &residuals(rows, last_stage(), &mut evaluator(&field, 8, 8)),
     );
     let with = |f: &dyn Fn(&mut GravityField)| {
         let mut x = field.clone();
@@ -215,7 +181,7 @@ fn case_3b_rows_decide_tide_system_gm_radius_and_degree() {
         ("10x10", field.clone(), 10, 10),
     ];
     for (label, f, n, m) in &alternatives {
-        let res = residuals(&rows, &mut evaluator(f, *n, *m));
+        let res = residuals(rows, last_stage(), &mut evaluator(f, *n, *m));
         let (min, _) = summary(&format!("3B GGM05C, {label}"), &res);
         assert!(min > 100.0 * best, "{label}: {min:e} vs {best:e}");
     }
@@ -233,28 +199,26 @@ fn case_7a_rows_with_ggm05c_sun_and_moon() {
     ))
     .unwrap();
     let time = TimeModel::nesc();
-    let sun_moon = |row: &Row| {
+    let sun_moon = |t: f64, r: &Vec3| {
         let (sun, moon) = eph
-            .geocentric_sun_moon_positions_j2000(time.tdb_j2000_s(row.t))
+            .geocentric_sun_moon_positions_j2000(time.tdb_j2000_s(t))
             .unwrap();
-        third_body_accel(&row.r, &sun, JEOD_GM_SUN_M3_S2)
-            + third_body_accel(&row.r, &moon, JEOD_GM_MOON_M3_S2)
+        third_body_accel(r, &sun, JEOD_GM_SUN_M3_S2)
+            + third_body_accel(r, &moon, JEOD_GM_MOON_M3_S2)
     };
     let mut g = evaluator(&field, 4, 4);
     for (orientation, label, bound) in [
-        (Orientation::Logged, "logged T", 1e-11),
-        (Orientation::LastStage, "last stage's T", 1e-13),
+        (LOGGED, "logged T", 1e-11),
+        (last_stage(), "last stage's T", 1e-13),
     ] {
-        let rows = rows("RUN_7A_state_rows.csv", orientation);
-        assert_eq!(rows.len(), 36);
-        let (_, max) = summary(
-            &format!("7A GGM05C 4x4 + Sun + Moon, {label}"),
-            &residuals_with(&rows, &mut g, sun_moon),
-        );
+        let rows = "RUN_7A_state_rows.csv";
+        let res = residuals_with(rows, orientation, &mut g, sun_moon);
+        assert_eq!(res.len(), 36);
+        let (_, max) = summary(&format!("7A GGM05C 4x4 + Sun + Moon, {label}"), &res);
         assert!(max < bound, "{label}: {max:e}");
         let (min, _) = summary(
             &format!("7A GGM05C 4x4 alone, {label}"),
-            &residuals(&rows, &mut g),
+            &residuals(rows, orientation, &mut g),
         );
         assert!(min > 3e-7, "the third bodies are in the rows: {min:e}");
     }
@@ -269,10 +233,9 @@ fn case_7a_rows_with_ggm05c_sun_and_moon() {
 fn case_3b_rows_with_gemt1() {
     let field = GravityField::gemt1();
     assert_eq!(field.tide_system, TideSystem::TideFree);
-    let rows = rows("RUN_3B_state_rows.csv", Orientation::Logged);
     for gm in [REFERENCE_GM_M3_S2, GM_HEADER_GEMT1] {
         let mut g8 = evaluator(&field, 8, 8).with_gm(gm);
-        let res = residuals(&rows, &mut g8);
+        let res = residuals("RUN_3B_state_rows.csv", LOGGED, &mut g8);
         for (t, d, a) in &res {
             println!(
                 "  3B GEM-T1 8x8 GM {gm:e} t {t:7.0} |Δa| {d:.3e} m/s² (rel {:.2e})",
