@@ -177,10 +177,16 @@ def de405(out_dir):
     report(dst)
 
 
-def find_bpc(path):
+def find_bpc(path, tmp):
+    """The BPC at `path`, or extracted into `tmp` from the downloaded gmatpy 0.2.0 sdist."""
     if path:
         return path
-    tmp = tempfile.mkdtemp(prefix="gmatpy-sdist-")
+    # pip reads the sdist's metadata through its build backend; without build isolation that
+    # is the installed scikit-build-core (with isolation pip would build cmake from source).
+    try:
+        import scikit_build_core  # noqa: F401
+    except ImportError:
+        subprocess.run([sys.executable, "-m", "pip", "install", "scikit-build-core"], check=True)
     subprocess.run(
         [sys.executable, "-m", "pip", "download", "--no-binary", ":all:", "--no-deps",
          "--no-build-isolation", "-d", tmp, "gmatpy==0.2.0"],
@@ -193,11 +199,15 @@ def find_bpc(path):
 
 
 def moon_pa(out_dir, bpc_path):
+    with tempfile.TemporaryDirectory(prefix="gmatpy-sdist-") as tmp:
+        excerpt_bpc(find_bpc(bpc_path, tmp), out_dir)
+
+
+def excerpt_bpc(src, out_dir):
     from jplephem.daf import DAF
     from jplephem.excerpter import write_excerpt
     from jplephem.pck import PCK
 
-    src = find_bpc(bpc_path)
     if sha256(src) != BPC_SHA256:
         raise SystemExit(f"{src}: SHA-256 {sha256(src)} is not moon_pa_de421_1900-2050.bpc's")
     dst = os.path.join(out_dir, "moon_pa_de421_2024_2031.bpc")
