@@ -2,7 +2,8 @@
 //!
 //! * [`gravity`]: spherical-harmonic fields (ICGEM loader, evaluator, gradient tensor).
 //! * [`atmosphere`]: MET and constant-density atmospheres.
-//! * [`ephemeris`]: JPL DE405/DE421 Sun and Moon positions.
+//! * [`ephemeris`]: JPL DE405/DE421 Sun and Moon positions (the compact format).
+//! * [`spice`]: SPICE kernels (SPK, binary PCK, meta-kernels): Sun, Earth, Moon, lunar PA frame.
 //! * [`third_body`]: third-body perturbing acceleration.
 //! * [`drag`]: ballistic drag in a co-rotating atmosphere.
 //! * [`gravity_torque`]: gravity-gradient torque.
@@ -16,4 +17,5 @@ pub mod drag;
 pub mod ephemeris;
 pub mod gravity;
 pub mod gravity_torque;
+pub mod spice;
 pub mod third_body;
