@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{7c667f3e-8172-53c3-2f85-5bd92bfd1020}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{5a8d9941-95b4-7bea-9f5e-ebc04905c907}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -57,6 +57,9 @@
       <String start="2"/>
     </ScalarVariable>
     <ScalarVariable name="scenarioFile" valueReference="2" description="Path of a scenario TOML file; overrides case when non-empty" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="ephemerisKernels" valueReference="4" description="SPICE kernels for the Sun and Moon (SPK, binary PCK, or a meta-kernel), separated by commas or semicolons, relative names in the FMU resources; replaces the scenario's third_body.kernels when non-empty" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="initialPositionEi_m_X" valueReference="10" description="Initial CoM position, J2000, X (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
@@ -281,7 +284,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
@@ -316,9 +318,9 @@
       <Unknown index="73"/>
       <Unknown index="74"/>
       <Unknown index="75"/>
+      <Unknown index="76"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="41"/>
       <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
@@ -353,6 +355,7 @@
       <Unknown index="73"/>
       <Unknown index="74"/>
       <Unknown index="75"/>
+      <Unknown index="76"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

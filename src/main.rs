@@ -58,6 +58,11 @@ struct RunArgs {
     /// Duration, s.
     #[arg(long)]
     duration: Option<f64>,
+    /// SPICE kernels for the Sun and Moon (SPK, binary PCK, or a meta-kernel), separated by
+    /// commas or semicolons; relative names in the data directory (with --fmu: the FMU's
+    /// resources). Replaces the scenario's third_body.kernels.
+    #[arg(long)]
+    kernels: Option<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -132,6 +137,12 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     }
     if let Some(d) = args.duration {
         sc.run.duration_s = d;
+    }
+    if let Some(k) = &args.kernels {
+        sc.third_body.kernels = sixdof::environment::spice::split_kernel_list(k);
+        if sc.third_body.kernels.is_empty() {
+            bail!("--kernels '{k}' names no kernel");
+        }
     }
     sc.validate()?;
     // Open the output first: an unwritable path fails before an 8-hour run, not after it.
@@ -219,6 +230,7 @@ fn run_through_fmu(
         loads_through_inputs: !args.fmu_internal_loads,
         integration_step: args.step,
         duration: args.duration,
+        ephemeris_kernels: args.kernels.clone(),
     };
     let rows = run_case_through_fmu(fmu, &source, &opts)
         .with_context(|| format!("running through the FMU {}", fmu.display()))?;

@@ -4,6 +4,7 @@
 //! Every method returns `Ok(status)` or a [`Failure`] that says why; the export logs it
 //! through the master's logger callback, naming the function and the instance state.
 
+use crate::environment::spice::{split_kernel_list, Kernels};
 use crate::fmi2::variables::{self, Access, Causality, Value, VarType, Variable};
 use crate::sim::outputs::{Outputs, COLUMNS};
 use crate::sim::scenario::{self, Scenario};
@@ -21,6 +22,10 @@ pub use fmi2_export::{
 pub struct Params {
     pub case: String,
     pub scenario_file: String,
+    /// `ephemerisKernels`: a kernel list (commas/semicolons) or a meta-kernel; empty: the
+    /// scenario's own `third_body.kernels`.
+    #[serde(default)]
+    pub ephemeris_kernels: String,
     pub internal_loads: bool,
     /// Scenario-value parameters set by the master, by value reference.
     pub overrides: BTreeMap<u32, Value>,
@@ -31,6 +36,7 @@ impl Default for Params {
         Self {
             case: variables::DEFAULT_CASE.into(),
             scenario_file: String::new(),
+            ephemeris_kernels: String::new(),
             internal_loads: true,
             overrides: BTreeMap::new(),
         }
@@ -49,7 +55,11 @@ impl Params {
 
     /// The scenario the simulation runs: the selected one with the overrides, validated.
     pub fn scenario(&self) -> Result<Scenario, String> {
-        variables::apply_overrides(self.base_scenario()?, &self.overrides, self.internal_loads)
+        let mut base = self.base_scenario()?;
+        if !self.ephemeris_kernels.is_empty() {
+            base.third_body.kernels = split_kernel_list(&self.ephemeris_kernels);
+        }
+        variables::apply_overrides(base, &self.overrides, self.internal_loads)
     }
 }
 
@@ -379,6 +389,7 @@ impl Instance {
             out.push(match v.access {
                 Access::Case => self.params.case.clone(),
                 Access::ScenarioFile => self.params.scenario_file.clone(),
+                Access::EphemerisKernels => self.params.ephemeris_kernels.clone(),
                 _ => unreachable!("string variable with non-string access"),
             });
         }
@@ -510,6 +521,12 @@ impl Instance {
                     load_scenario_file(s)
                         .map_err(|e| Failure::error(format!("{f}: {} (vr {vr}): {e}", v.name)))?;
                 }
+                // Load the kernels once now, so a missing or wrong file is named at this call.
+                Access::EphemerisKernels if !s.is_empty() => {
+                    Kernels::load_list(&split_kernel_list(s), &self.data_dir.0).map_err(|e| {
+                        Failure::error(format!("{f}: {} (vr {vr}) = '{s}': {e}", v.name))
+                    })?;
+                }
                 _ => {}
             }
             vars.push(v);
@@ -518,6 +535,7 @@ impl Instance {
             match v.access {
                 Access::Case => self.params.case = s.clone(),
                 Access::ScenarioFile => self.params.scenario_file = s.clone(),
+                Access::EphemerisKernels => self.params.ephemeris_kernels = s.clone(),
                 _ => unreachable!("string variable with non-string access"),
             }
         }

@@ -54,6 +54,8 @@ pub struct FmuRunOptions {
     /// Overrides of the integration step (`integrationStep_s`) and of the run length.
     pub integration_step: Option<f64>,
     pub duration: Option<f64>,
+    /// The `ephemerisKernels` parameter (SPICE kernel list or meta-kernel), when set.
+    pub ephemeris_kernels: Option<String>,
 }
 
 impl Default for FmuRunOptions {
@@ -63,6 +65,7 @@ impl Default for FmuRunOptions {
             loads_through_inputs: true,
             integration_step: None,
             duration: None,
+            ephemeris_kernels: None,
         }
     }
 }
@@ -280,6 +283,30 @@ pub fn initialize_dynamics(
     integration_step: Option<f64>,
     loads_through_inputs: bool,
 ) -> Result<()> {
+    initialize_dynamics_with_kernels(
+        fmu,
+        inst,
+        name,
+        source,
+        stop,
+        integration_step,
+        loads_through_inputs,
+        None,
+    )
+}
+
+/// [`initialize_dynamics`], also setting `ephemerisKernels` when given.
+#[allow(clippy::too_many_arguments)]
+pub fn initialize_dynamics_with_kernels(
+    fmu: &Fmu,
+    inst: &mut InstanceCS,
+    name: &str,
+    source: &ScenarioSource,
+    stop: f64,
+    integration_step: Option<f64>,
+    loads_through_inputs: bool,
+    ephemeris_kernels: Option<&str>,
+) -> Result<()> {
     check(
         Common::setup_experiment(inst, None, 0.0, Some(stop)),
         "fmi2SetupExperiment",
@@ -304,6 +331,13 @@ pub fn initialize_dynamics(
             "fmi2SetString(scenarioFile)",
             name,
         )?,
+    }
+    if let Some(k) = ephemeris_kernels {
+        check(
+            inst.set_string(&[fmu.vr("ephemerisKernels")?], &[CString::new(k)?]),
+            "fmi2SetString(ephemerisKernels)",
+            name,
+        )?;
     }
     if let Some(h) = integration_step {
         check(
@@ -368,7 +402,7 @@ pub fn run_case_with_fmu(
     let in_vrs = fmu.input_vrs()?;
 
     let dur = sc.run.duration_s;
-    initialize_dynamics(
+    initialize_dynamics_with_kernels(
         fmu,
         &mut inst,
         &name,
@@ -376,6 +410,7 @@ pub fn run_case_with_fmu(
         dur,
         opts.integration_step,
         opts.loads_through_inputs,
+        opts.ephemeris_kernels.as_deref(),
     )?;
 
     // Communication points: k·comm up to the duration, then the duration itself.

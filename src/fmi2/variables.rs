@@ -34,6 +34,7 @@ pub const INPUT_VR_BASE: u32 = 100;
 /// Value references of the special parameters.
 pub const VR_CASE: u32 = 1;
 pub const VR_SCENARIO_FILE: u32 = 2;
+pub const VR_EPHEMERIS_KERNELS: u32 = 4;
 pub const VR_INTERNAL_LOADS: u32 = 59;
 /// DefaultExperiment of the generated model description.
 pub const DEFAULT_STOP_TIME: f64 = 28_800.0;
@@ -112,6 +113,8 @@ pub enum Access {
     Case,
     /// The `scenarioFile` string parameter.
     ScenarioFile,
+    /// The `ephemerisKernels` string parameter (SPICE kernel list or meta-kernel).
+    EphemerisKernels,
     /// The `internalLoads` boolean parameter.
     InternalLoads,
 }
@@ -141,6 +144,7 @@ impl Variable {
             Access::Boolean { get, .. } => Some(Value::Boolean(get(sc))),
             Access::Case => Some(Value::String(DEFAULT_CASE.into())),
             Access::ScenarioFile => Some(Value::String(String::new())),
+            Access::EphemerisKernels => Some(Value::String(String::new())),
             Access::InternalLoads => Some(Value::Boolean(true)),
         }
     }
@@ -287,6 +291,16 @@ fn build_table() -> Vec<Variable> {
             unit: None,
             description: "Path of a scenario TOML file; overrides case when non-empty",
             access: Access::ScenarioFile,
+        },
+        Variable {
+            vr: VR_EPHEMERIS_KERNELS,
+            name: "ephemerisKernels",
+            ty: VarType::String,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: None,
+            description: "SPICE kernels for the Sun and Moon (SPK, binary PCK, or a meta-kernel), separated by commas or semicolons, relative names in the FMU resources; replaces the scenario's third_body.kernels when non-empty",
+            access: Access::EphemerisKernels,
         },
         real_param!(10, "initialPositionEi_m_X", "m", "Initial CoM position, J2000, X (overrides the scenario when set)", |s| s.orbit.position_j2000_m[0]),
         real_param!(11, "initialPositionEi_m_Y", "m", "Initial CoM position, J2000, Y (overrides the scenario when set)", |s| s.orbit.position_j2000_m[1]),

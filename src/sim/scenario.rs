@@ -299,8 +299,13 @@ impl Default for GravitySpec {
 pub struct ThirdBodySpec {
     pub sun: bool,
     pub moon: bool,
-    /// Ephemeris file name in the data directory.
+    /// Ephemeris file name in the data directory (the compact format).
     pub ephemeris: String,
+    /// SPICE kernels (SPK, binary PCK, or a meta-kernel), in load order (later ones win):
+    /// when given, the Sun and Moon come from them and `ephemeris` is not read. Relative
+    /// names resolve against the data directory. See [`crate::environment::spice`].
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub kernels: Vec<String>,
     /// Which Sun/Moon gravitational parameters go with it.
     pub gm: ThirdBodyGm,
 }
@@ -323,6 +328,7 @@ impl Default for ThirdBodySpec {
             sun: false,
             moon: false,
             ephemeris: "de405_1990_2060.bin".into(),
+            kernels: Vec::new(),
             gm: ThirdBodyGm::Reference,
         }
     }
@@ -550,6 +556,16 @@ impl Scenario {
                     "orbit.position_j2000_m is inside the Earth (|r| = {} m)",
                     r.norm()
                 )));
+            }
+        }
+        if !self.third_body.kernels.is_empty() {
+            if self.third_body.gm == ThirdBodyGm::Ephemeris {
+                return Err(bad(
+                    "third_body.gm = \"ephemeris\" takes the compact file's GM constants; SPICE kernels carry none: use gm = \"reference\" with third_body.kernels".into(),
+                ));
+            }
+            if let Some(k) = self.third_body.kernels.iter().find(|k| k.trim().is_empty()) {
+                return Err(bad(format!("third_body.kernels has an empty entry {k:?}")));
             }
         }
         let positive = |x: f64| x.is_finite() && x > 0.0;

@@ -10,6 +10,7 @@ use crate::environment::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
 use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
+use crate::environment::spice::Kernels;
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
@@ -123,7 +124,7 @@ struct Models {
     /// outputs and the step-start atmosphere.
     earth_in_derivative: bool,
     continuous: bool,
-    ephemeris: Option<Arc<Ephemeris>>,
+    ephemeris: Option<Arc<SunMoonSource>>,
     sun: bool,
     moon: bool,
     gm_sun: f64,
@@ -133,6 +134,49 @@ struct Models {
     drag_cda_over_m: Option<f64>,
     /// Gravity-gradient torque on, and where its tensor comes from.
     gg_torque: Option<GradientSource>,
+}
+
+/// Where the Sun and Moon come from: the compact file (`third_body.ephemeris`) or SPICE
+/// kernels (`third_body.kernels`).
+#[derive(Debug, Clone)]
+pub enum SunMoonSource {
+    Compact(Ephemeris),
+    Kernels(Kernels),
+}
+
+impl SunMoonSource {
+    /// Loads the scenario's source; relative kernel names resolve against the data directory.
+    pub fn load(
+        spec: &crate::sim::scenario::ThirdBodySpec,
+        data: &DataDir,
+    ) -> Result<Self, String> {
+        if spec.kernels.is_empty() {
+            Ephemeris::load(data.file(&spec.ephemeris))
+                .map(SunMoonSource::Compact)
+                .map_err(|e| e.to_string())
+        } else {
+            Kernels::load_list(&spec.kernels, &data.0)
+                .map(SunMoonSource::Kernels)
+                .map_err(|e| e.to_string())
+        }
+    }
+
+    /// Checks that `[t0, t1]` (TDB s past J2000) is covered.
+    pub fn check_covers(&self, t0: f64, t1: f64) -> Result<(), String> {
+        match self {
+            SunMoonSource::Compact(e) => e.check_covers(t0, t1).map_err(|e| e.to_string()),
+            SunMoonSource::Kernels(k) => k.check_covers(t0, t1).map_err(|e| e.to_string()),
+        }
+    }
+
+    /// Geocentric Sun and Moon positions, J2000, m; `None` outside the coverage.
+    #[inline]
+    pub fn positions_j2000(&self, tdb_j2000_s: f64) -> Option<(Vec3, Vec3)> {
+        match self {
+            SunMoonSource::Compact(e) => e.geocentric_sun_moon_positions_j2000(tdb_j2000_s).ok(),
+            SunMoonSource::Kernels(k) => k.geocentric_sun_moon_positions_j2000(tdb_j2000_s).ok(),
+        }
+    }
 }
 
 /// The gradient tensor of the gravity-gradient torque (scenario `gravity.gradient_degree` and
@@ -285,17 +329,17 @@ impl Simulation {
             }
         });
         let ephemeris = if sc.third_body.sun || sc.third_body.moon {
-            let path = data.file(&sc.third_body.ephemeris);
-            let e = Ephemeris::load(&path).map_err(|e| data_err(e.to_string()))?;
+            let e = SunMoonSource::load(&sc.third_body, data).map_err(data_err)?;
             let (t0, t1) = (time.tdb_j2000_s(0.0), time.tdb_j2000_s(sc.run.duration_s));
-            e.check_covers(t0, t1)
-                .map_err(|e| data_err(e.to_string()))?;
+            e.check_covers(t0, t1).map_err(data_err)?;
             Some(Arc::new(e))
         } else {
             None
         };
-        let (gm_sun, gm_moon) = match (&ephemeris, sc.third_body.gm) {
-            (Some(e), ThirdBodyGm::Ephemeris) => (e.gm_sun_m3_s2(), e.gm_moon_m3_s2()),
+        let (gm_sun, gm_moon) = match (ephemeris.as_deref(), sc.third_body.gm) {
+            (Some(SunMoonSource::Compact(e)), ThirdBodyGm::Ephemeris) => {
+                (e.gm_sun_m3_s2(), e.gm_moon_m3_s2())
+            }
             _ => (JEOD_GM_SUN_M3_S2, JEOD_GM_MOON_M3_S2),
         };
         let atmosphere = match sc.atmosphere.model {
@@ -883,7 +927,7 @@ impl Models {
                         .then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut scratch.pn)),
                     // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
                     sun_moon: self.ephemeris.as_ref().map(|eph| {
-                        eph.geocentric_sun_moon_positions_j2000(self.time.tdb_j2000_s(t))
+                        eph.positions_j2000(self.time.tdb_j2000_s(t))
                             .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)))
                     }),
                 };
