@@ -420,14 +420,34 @@ impl Kernels {
         })
     }
 
-    /// Geocentric Sun and Moon positions only (m).
+    /// Geocentric Sun and Moon positions only (m): the simulation's per-step call.
+    ///
+    /// With the DE layout (Sun and EMB about the barycentre, Earth and Moon about the EMB)
+    /// each of the four segments is evaluated once, in the order and with the sums of
+    /// [`Self::state_km`] (so the result is the same to the bit); other layouts take the
+    /// general chain.
     #[inline]
     pub fn geocentric_sun_moon_positions_j2000(
         &self,
         tdb_j2000_s: f64,
     ) -> Result<(Vec3, Vec3), SpiceError> {
-        let (sp, _) = self.state_km::<false>(SUN, EARTH, tdb_j2000_s)?;
-        let (mp, _) = self.state_km::<false>(MOON, EARTH, tdb_j2000_s)?;
+        let t = tdb_j2000_s;
+        let sun = self.spk_segment(SUN, t)?;
+        let earth = self.spk_segment(EARTH, t)?;
+        let moon = self.spk_segment(MOON, t)?;
+        if sun.center == SSB && earth.center == moon.center {
+            if let Ok(emb) = self.spk_segment(earth.center, t) {
+                if emb.center == SSB {
+                    let p = |s: &SpkSegment| Vec3::from(s.data.evaluate::<false>(t).0);
+                    let e = p(earth);
+                    let sun_geo = p(sun) - (p(emb) + e);
+                    let moon_geo = p(moon) - e;
+                    return Ok((sun_geo * KM_TO_M, moon_geo * KM_TO_M));
+                }
+            }
+        }
+        let (sp, _) = self.state_km::<false>(SUN, EARTH, t)?;
+        let (mp, _) = self.state_km::<false>(MOON, EARTH, t)?;
         Ok((sp * KM_TO_M, mp * KM_TO_M))
     }
 

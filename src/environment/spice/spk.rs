@@ -124,12 +124,12 @@ impl Type2 {
         let (mid, radius) = (r[0], r[1]);
         let x = (tdb_s - mid) / radius;
         let n = self.n_coef;
-        let mut value = [0.0; 3];
+        let (cx, rest) = r[2..].split_at(n);
+        let (cy, cz) = rest.split_at(n);
+        let value = clenshaw3([cx, cy, cz], x);
         let mut rate = [0.0; 3];
-        for axis in 0..3 {
-            let c = &r[2 + axis * n..2 + (axis + 1) * n];
-            value[axis] = clenshaw(c, x);
-            if RATE {
+        if RATE {
+            for (axis, c) in [cx, cy, cz].into_iter().enumerate() {
                 rate[axis] = clenshaw_derivative(c, x) / radius;
             }
         }
@@ -148,6 +148,29 @@ pub fn clenshaw(c: &[f64], x: f64) -> f64 {
         (b1, b2) = (b0, b1);
     }
     (x * b1 - b2) + c[0]
+}
+
+/// [`clenshaw`] of three series at once (the same operations per series, so the same
+/// result; interleaved, the three recurrences run in parallel in the CPU).
+#[inline]
+pub fn clenshaw3(c: [&[f64]; 3], x: f64) -> [f64; 3] {
+    let two_x = 2.0 * x;
+    let (mut b1, mut b2) = ([0.0; 3], [0.0; 3]);
+    // Zipped iterators: no index bounds checks in the loop.
+    let it = c[0][1..].iter().zip(&c[1][1..]).zip(&c[2][1..]).rev();
+    for ((&kx, &ky), &kz) in it {
+        let b0 = [
+            kx + two_x * b1[0] - b2[0],
+            ky + two_x * b1[1] - b2[1],
+            kz + two_x * b1[2] - b2[2],
+        ];
+        (b1, b2) = (b0, b1);
+    }
+    [
+        (x * b1[0] - b2[0]) + c[0][0],
+        (x * b1[1] - b2[1]) + c[1][0],
+        (x * b1[2] - b2[2]) + c[2][0],
+    ]
 }
 
 /// d/dx Σ c_k T_k(x) = Σ_{k≥1} k c_k U_{k−1}(x), by Clenshaw's recurrence for the U series.
