@@ -65,11 +65,9 @@ fn cases_4_and_7a_on_the_de405_spk_equal_the_compact_file() {
 #[test]
 fn kernel_errors_reach_the_user() {
     let data = DataDir::default_for_cli();
-    let err = |sc: &Scenario| {
-        Simulation::new(sc, &data)
-            .err()
-            .expect("must fail")
-            .to_string()
+    let err = |sc: &Scenario| match Simulation::new(sc, &data) {
+        Ok(_) => panic!("scenario '{}' must fail", sc.name),
+        Err(e) => e.to_string(),
     };
     // The NESC epoch (2007) is outside the DE440 excerpt: the file and its coverage are named.
     let m = err(&with_kernels("4", &["de440_2024_2031.bsp"]));

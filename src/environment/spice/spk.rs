@@ -54,10 +54,12 @@ impl Type2 {
         let tr = &words[words.len() - 4..];
         let (init, intlen, rsize_f, n_f) = (tr[0], tr[1], tr[2], tr[3]);
         let integral = |v: f64| v.is_finite() && v >= 1.0 && v.fract() == 0.0;
-        if !(init.is_finite() && intlen.is_finite() && intlen > 0.0)
-            || !integral(rsize_f)
-            || !integral(n_f)
-        {
+        let trailer_ok = init.is_finite()
+            && intlen.is_finite()
+            && intlen > 0.0
+            && integral(rsize_f)
+            && integral(n_f);
+        if !trailer_ok {
             return Err(bad(format!(
                 "trailer (INIT {init}, INTLEN {intlen}, RSIZE {rsize_f}, N {n_f}) invalid"
             )));
@@ -84,7 +86,9 @@ impl Type2 {
         let mut data = words;
         data.truncate(n_records * rsize);
         for (i, r) in data.chunks_exact(rsize).enumerate() {
-            if !(r[1] > 0.0) || r.iter().any(|v| !v.is_finite()) {
+            // A NaN radius fails `> 0` as well.
+            let radius_ok = r[1] > 0.0;
+            if !radius_ok || r.iter().any(|v| !v.is_finite()) {
                 return Err(bad(format!(
                     "record {i}: radius {} or a non-finite value",
                     r[1]
