@@ -162,6 +162,19 @@ fn third_body(c: &mut Criterion, f: &Fixture) {
     g.bench_function("ephemeris positions only (the simulation's lookup)", |b| {
         b.iter(|| eph.geocentric_sun_moon_positions_j2000(black_box(tdb)))
     });
+    // The same epoch from the DE405 SPK excerpt (scenario `third_body.kernels`).
+    let kernels = sixdof::environment::spice::Kernels::load(&[std::path::Path::new(env!(
+        "CARGO_MANIFEST_DIR"
+    ))
+    .join("data/de405_2007_2008.bsp")])
+    .expect("kernels load");
+    g.bench_function(
+        "SPICE kernels: positions only (the simulation's lookup)",
+        |b| b.iter(|| kernels.geocentric_sun_moon_positions_j2000(black_box(tdb))),
+    );
+    g.bench_function("SPICE kernels: positions and velocities", |b| {
+        b.iter(|| kernels.geocentric_sun_moon_j2000(black_box(tdb)))
+    });
     g.bench_function("Battin accelerations (Sun + Moon)", |b| {
         b.iter(|| {
             third_body_accel(black_box(&r), &sm.sun_pos_m, JEOD_GM_SUN_M3_S2)

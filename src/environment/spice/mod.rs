@@ -410,8 +410,7 @@ impl Kernels {
 
     /// Geocentric Sun and Moon, J2000 axes, m and m/s, at TDB `tdb_j2000_s`.
     pub fn geocentric_sun_moon_j2000(&self, tdb_j2000_s: f64) -> Result<SunMoon, SpiceError> {
-        let (sp, sv) = self.state_km::<true>(SUN, EARTH, tdb_j2000_s)?;
-        let (mp, mv) = self.state_km::<true>(MOON, EARTH, tdb_j2000_s)?;
+        let [sp, sv, mp, mv] = self.geocentric::<true>(tdb_j2000_s)?;
         Ok(SunMoon {
             sun_pos_m: sp * KM_TO_M,
             sun_vel_m_s: sv * KM_TO_M,
@@ -421,34 +420,44 @@ impl Kernels {
     }
 
     /// Geocentric Sun and Moon positions only (m): the simulation's per-step call.
+    #[inline]
+    pub fn geocentric_sun_moon_positions_j2000(
+        &self,
+        tdb_j2000_s: f64,
+    ) -> Result<(Vec3, Vec3), SpiceError> {
+        let [sp, _, mp, _] = self.geocentric::<false>(tdb_j2000_s)?;
+        Ok((sp * KM_TO_M, mp * KM_TO_M))
+    }
+
+    /// Geocentric Sun and Moon (km, km/s; velocities zero unless `VEL`).
     ///
     /// With the DE layout (Sun and EMB about the barycentre, Earth and Moon about the EMB)
     /// each of the four segments is evaluated once, in the order and with the sums of
     /// [`Self::state_km`] (so the result is the same to the bit); other layouts take the
     /// general chain.
     #[inline]
-    pub fn geocentric_sun_moon_positions_j2000(
-        &self,
-        tdb_j2000_s: f64,
-    ) -> Result<(Vec3, Vec3), SpiceError> {
-        let t = tdb_j2000_s;
+    fn geocentric<const VEL: bool>(&self, t: f64) -> Result<[Vec3; 4], SpiceError> {
         let sun = self.spk_segment(SUN, t)?;
         let earth = self.spk_segment(EARTH, t)?;
         let moon = self.spk_segment(MOON, t)?;
         if sun.center == SSB && earth.center == moon.center {
             if let Ok(emb) = self.spk_segment(earth.center, t) {
                 if emb.center == SSB {
-                    let p = |s: &SpkSegment| Vec3::from(s.data.evaluate::<false>(t).0);
-                    let e = p(earth);
-                    let sun_geo = p(sun) - (p(emb) + e);
-                    let moon_geo = p(moon) - e;
-                    return Ok((sun_geo * KM_TO_M, moon_geo * KM_TO_M));
+                    let ev = |s: &SpkSegment| {
+                        let (p, v) = s.data.evaluate::<VEL>(t);
+                        (Vec3::from(p), Vec3::from(v))
+                    };
+                    let (ep, evel) = ev(earth);
+                    let (sp, sv) = ev(sun);
+                    let (bp, bv) = ev(emb);
+                    let (mp, mv) = ev(moon);
+                    return Ok([sp - (bp + ep), sv - (bv + evel), mp - ep, mv - evel]);
                 }
             }
         }
-        let (sp, _) = self.state_km::<false>(SUN, EARTH, t)?;
-        let (mp, _) = self.state_km::<false>(MOON, EARTH, t)?;
-        Ok((sp * KM_TO_M, mp * KM_TO_M))
+        let (sp, sv) = self.state_km::<VEL>(SUN, EARTH, t)?;
+        let (mp, mv) = self.state_km::<VEL>(MOON, EARTH, t)?;
+        Ok([sp, sv, mp, mv])
     }
 
     /// Checks that the Sun, Earth and Moon are available at both ends of `[t0, t1]` (TDB s

@@ -192,6 +192,11 @@ fn de440_kernels_equal_the_compact_file() {
         w[6] = w[6].max(ulps(&(emb_k * 1e3), &(emb_c * 1e3)));
         let (ps, pm) = k.geocentric_sun_moon_positions_j2000(t).unwrap();
         assert_eq!((ps, pm), (a.sun_pos_m, a.moon_pos_m));
+        // The four-segment shortcut is the general chain to the bit.
+        let (gs, gsv) = k.state_km::<true>(SUN, EARTH, t).unwrap();
+        let (gm, gmv) = k.state_km::<true>(MOON, EARTH, t).unwrap();
+        assert_eq!((gs * 1e3, gsv * 1e3), (a.sun_pos_m, a.sun_vel_m_s));
+        assert_eq!((gm * 1e3, gmv * 1e3), (a.moon_pos_m, a.moon_vel_m_s));
     }
     println!(
         "kernel vs compact DE440, {} epochs: geocentric Sun {:.2e} m ({} ulp), Moon {:.2e} m, Sun vel {:.2e} m/s, Moon vel {:.2e} m/s; Sun/SSB {:.2e} m, EMB/SSB {} ulp",
