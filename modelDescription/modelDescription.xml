@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{780380a5-1899-c231-2409-e635ac2810a4}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{ac757f40-b711-e5d0-fda9-191343092563}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -61,6 +61,9 @@
     </ScalarVariable>
     <ScalarVariable name="gravityField" valueReference="3" description="ICGEM gravity-field file of the spherical harmonics: a name in the FMU's resources (earth_GGM05C.gfc, the reference's; earth_GEMT1.gfc, the originating paper's; earth_EGM2008_120.gfc) or an absolute path (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
       <String start="earth_GGM05C.gfc"/>
+    </ScalarVariable>
+    <ScalarVariable name="ephemerisKernels" valueReference="4" description="SPICE kernels for the Sun and Moon (SPK, binary PCK, or a meta-kernel), separated by commas or semicolons, relative names in the FMU resources; replaces the scenario's third_body.kernels when non-empty" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="initialPositionEi_m_X" valueReference="10" description="Initial CoM position, J2000, X (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="-4292653.41"/>
@@ -284,7 +287,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
@@ -319,9 +321,9 @@
       <Unknown index="74"/>
       <Unknown index="75"/>
       <Unknown index="76"/>
+      <Unknown index="77"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="42"/>
       <Unknown index="43"/>
       <Unknown index="44"/>
       <Unknown index="45"/>
@@ -356,6 +358,7 @@
       <Unknown index="74"/>
       <Unknown index="75"/>
       <Unknown index="76"/>
+      <Unknown index="77"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>
