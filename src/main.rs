@@ -170,8 +170,13 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
     for w in sim.warnings() {
         eprintln!("sixdof: warning: case {}: {w}", sc.name);
     }
-    sixdof::sim::outputs::write_csv(w, &rows)
-        .with_context(|| format!("writing {}", args.out.display()))?;
+    // The column set (names) follows the central body.
+    sixdof::sim::outputs::write_csv_columns(
+        w,
+        &rows,
+        sixdof::sim::outputs::columns_for(sc.central_body),
+    )
+    .with_context(|| format!("writing {}", args.out.display()))?;
     if !args.quiet {
         eprintln!("wrote {} rows to {}", rows.len(), args.out.display());
     }
@@ -220,9 +225,10 @@ fn run_through_fmu(
         integration_step: args.step,
         duration: args.duration,
     };
+    let central = source.load()?.central_body;
     let rows = run_case_through_fmu(fmu, &source, &opts)
         .with_context(|| format!("running through the FMU {}", fmu.display()))?;
-    sixdof::sim::outputs::write_csv(w, &rows)
+    sixdof::sim::outputs::write_csv_columns(w, &rows, sixdof::sim::outputs::columns_for(central))
         .with_context(|| format!("writing {}", args.out.display()))?;
     if !args.quiet {
         eprintln!(

@@ -573,6 +573,23 @@ impl Ephemeris {
         Ok(((sun_p - earth_p) * KM_TO_M, moon_p * KM_TO_M))
     }
 
+    /// Moon-centred Sun and Earth positions (m, ICRF/J2000 axes) at `tdb_j2000_s`, for a
+    /// Moon-centred integration. With the file's geocentric Moon `m`: Earth = −m, and
+    /// Sun − Moon = (Sun − EMB) − m·EMRAT/(1 + EMRAT) (the Moon sits at EMB + m·EMRAT/(1 + EMRAT)):
+    /// the two barycentric vectors are differenced first, in km, so nothing of size 1e11 m
+    /// meets the small lunar vector until the last addition.
+    #[inline]
+    pub fn selenocentric_sun_earth_positions_j2000(
+        &self,
+        tdb_j2000_s: f64,
+    ) -> Result<(Vec3, Vec3), EphemerisError> {
+        let i = self.record_index(tdb_j2000_s)?;
+        let [sun_p, emb_p, moon_p] = self.positions_in_record(i, tdb_j2000_s);
+        let moon_share = self.emrat / (1.0 + self.emrat);
+        let sun = (sun_p - emb_p) - moon_p * moon_share;
+        Ok((sun * KM_TO_M, -moon_p * KM_TO_M))
+    }
+
     /// Geocentric Sun and Moon at `tdb_j2000_s` (TDB seconds since J2000), ICRF/J2000 axes,
     /// metres and metres per second. Earth = EMB − Moon_geo/(1 + EMRAT); Sun_geo = Sun − Earth.
     /// Allocation-free (except when building an error).

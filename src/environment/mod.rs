@@ -3,6 +3,7 @@
 //! * [`gravity`]: spherical-harmonic fields (ICGEM loader, evaluator, gradient tensor).
 //! * [`atmosphere`]: MET and constant-density atmospheres.
 //! * [`ephemeris`]: JPL DE405/DE421 Sun and Moon positions.
+//! * [`moon_orientation`]: the Moon's principal-axis frame from the DE421 libration angles.
 //! * [`third_body`]: third-body perturbing acceleration.
 //! * [`drag`]: ballistic drag in a co-rotating atmosphere.
 //! * [`gravity_torque`]: gravity-gradient torque.
@@ -16,4 +17,5 @@ pub mod drag;
 pub mod ephemeris;
 pub mod gravity;
 pub mod gravity_torque;
+pub mod moon_orientation;
 pub mod third_body;

@@ -5,7 +5,7 @@
 //! through the master's logger callback, naming the function and the instance state.
 
 use crate::fmi2::variables::{self, Access, Causality, Value, VarType, Variable};
-use crate::sim::outputs::{Outputs, COLUMNS};
+use crate::sim::outputs::Outputs;
 use crate::sim::scenario::{self, Scenario};
 use crate::sim::simulation::{DataDir, ExternalInputs, Simulation, Snapshot};
 use serde::{Deserialize, Serialize};
@@ -322,7 +322,7 @@ impl Instance {
         for (k, vr) in vrs.iter().enumerate() {
             let v = self.lookup(f, *vr, VarType::Real)?;
             out[k] = match v.access {
-                Access::Output(i) => (COLUMNS[i].get)(&self.outputs().map_err(|e| Failure {
+                Access::Output(i) => (crate::sim::outputs::column(i).get)(&self.outputs().map_err(|e| Failure {
                     message: format!("{f}: {} (vr {vr}): {}", v.name, e.message),
                     ..e
                 })?),

@@ -13,7 +13,7 @@
 //! logger callback); [`install_log_collector`] keeps them per instance name so errors can say
 //! why the FMU refused a call.
 
-use crate::sim::outputs::{Outputs, COLUMNS};
+use crate::sim::outputs::{all_columns, Outputs};
 use crate::sim::scenario::{self, LoadFrame, LoadKind, Scenario};
 use anyhow::{anyhow, bail, Result};
 use fmi::fmi2::import::Fmi2Import;
@@ -167,9 +167,10 @@ impl Fmu {
             .map_err(|e| anyhow!("fmi2Instantiate failed: {e}{}", messages_suffix(name)))
     }
 
-    /// Value references of the output columns (`COLUMNS[1..]`, i.e. all but `time`).
+    /// Value references of the output columns (`all_columns()` but `time`: the Earth columns,
+    /// then the lunar ones).
     pub fn output_vrs(&self) -> Result<Vec<u32>> {
-        COLUMNS.iter().skip(1).map(|c| self.vr(c.name)).collect()
+        all_columns().skip(1).map(|c| self.vr(c.name)).collect()
     }
 
     /// Value references of the 9 inputs, in `ExternalInputs` order.
@@ -201,13 +202,13 @@ pub fn check<T: std::fmt::Debug>(
     r.map_err(|e| anyhow!("{what} returned {e}{}", messages_suffix(name)))
 }
 
-/// The output row for the values of `COLUMNS[1..]` at time `t`.
+/// The output row for the values of `all_columns()` but `time` at time `t`.
 pub fn outputs_from_values(t: f64, values: &[f64]) -> Outputs {
     let mut o = Outputs {
         time_s: t,
         ..Default::default()
     };
-    for (c, v) in COLUMNS.iter().skip(1).zip(values) {
+    for (c, v) in all_columns().skip(1).zip(values) {
         (c.set)(&mut o, *v);
     }
     o

@@ -3,8 +3,9 @@
 //! `modelDescription.xml`.
 //!
 //! * Outputs are the columns of [`crate::sim::outputs::COLUMNS`] (all but `time`, which FMI has
-//!   natively), with the same names, units and descriptions; value reference
-//!   `OUTPUT_VR_BASE + column index`.
+//!   natively) followed by the lunar ones ([`crate::sim::outputs::LUNAR_COLUMNS`]), with the
+//!   same names, units and descriptions; value reference `OUTPUT_VR_BASE + column index` in
+//!   [`crate::sim::outputs::all_columns`].
 //! * Inputs are the external loads of [`crate::sim::simulation::ExternalInputs`] (body force, body
 //!   torque, J2000 force; through the CoM, held constant over each `fmi2DoStep`).
 //! * Parameters select the scenario (`case` or `scenarioFile`) and override its main values
@@ -17,7 +18,7 @@
 //! Regenerate the checked-in `modelDescription/modelDescription.xml` with
 //! `cargo run --release -p fmu-build` (or `cargo run -p fmu-build -- --model-description-only`).
 
-use crate::sim::outputs::COLUMNS;
+use crate::sim::outputs::all_columns;
 use crate::sim::scenario::{self, GravityModelKind, Scenario};
 use fmi2_export::xml;
 use std::collections::BTreeMap;
@@ -89,7 +90,7 @@ pub enum Value {
 /// How a variable reads and writes its value.
 #[derive(Clone, Copy)]
 pub enum Access {
-    /// Output column `COLUMNS[i]`.
+    /// Output column `all_columns()[i]`.
     Output(usize),
     /// External input k: 0..3 body force, 3..6 body torque, 6..9 J2000 force.
     Input(usize),
@@ -422,7 +423,9 @@ fn build_table() -> Vec<Variable> {
             access: Access::Input(k),
         });
     }
-    for (i, c) in COLUMNS.iter().enumerate() {
+    // The Earth columns, then the lunar ones (value references after the Earth ones, so the
+    // Earth outputs keep theirs).
+    for (i, c) in all_columns().enumerate() {
         if c.name == "time" {
             continue;
         }

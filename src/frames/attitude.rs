@@ -137,9 +137,12 @@ pub enum InitialRate {
     InertialZero,
     /// LVLH rate plus the scenario's extra rate relative to LVLH, in body axes.
     LvlhPlusExtra,
+    /// The given body rate with respect to the inertial frame, body axes (the lunar cases).
+    InertialBody,
 }
 
-/// Initial attitude and rate relative to LVLH. Returns (`t_j2000_to_body`, ω body wrt J2000 in
+/// Initial attitude and rate relative to LVLH (`InertialBody`: `extra_rate_body` is the rate
+/// with respect to the inertial frame). Returns (`t_j2000_to_body`, ω body wrt J2000 in
 /// body axes).
 pub fn initial_attitude(
     r: &Vec3,
@@ -156,6 +159,7 @@ pub fn initial_attitude(
         InitialRate::Lvlh => w_lvlh_body,
         InitialRate::InertialZero => Vec3::zeros(),
         InitialRate::LvlhPlusExtra => w_lvlh_body + extra_rate_body,
+        InitialRate::InertialBody => *extra_rate_body,
     };
     (t_j2000_to_body, w)
 }

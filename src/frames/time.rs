@@ -129,9 +129,29 @@ impl TimeModel {
     pub fn tdb_j2000_s(&self, t_sim: f64) -> f64 {
         self.tt_j2000_s(t_sim)
     }
+    /// TDB from TT by the periodic series [`tdb_minus_tt_s`] (the Moon-centred cases).
+    pub fn tdb_series_j2000_s(&self, t_sim: f64) -> f64 {
+        let tt = self.tt_j2000_s(t_sim);
+        tt + tdb_minus_tt_s(tt)
+    }
 }
 
 /// Julian centuries since J2000 for a seconds-since-J2000 count.
+/// TDB − TT, seconds, at `tt_j2000_s` (TT seconds since J2000): the 7-term periodic series of
+/// USNO Circular 179 (Kaplan 2005, eq. 2.6; after Fairhead & Bretagnon 1990), good to ~10 µs
+/// over 1600–2200 (checked against ERFA's full `dtdb` in `tests/lunar_cases.rs`). The Earth
+/// cases keep TDB = TT ([`TimeModel::tdb_j2000_s`]); the Moon-centred cases use this.
+pub fn tdb_minus_tt_s(tt_j2000_s: f64) -> f64 {
+    let t = julian_centuries(tt_j2000_s);
+    0.001_657 * (628.307_6 * t + 6.240_1).sin()
+        + 0.000_022 * (575.338_5 * t + 4.297_0).sin()
+        + 0.000_014 * (1_256.615_2 * t + 6.196_9).sin()
+        + 0.000_005 * (606.977_7 * t + 4.021_2).sin()
+        + 0.000_005 * (52.969_1 * t + 0.444_4).sin()
+        + 0.000_002 * (21.329_9 * t + 5.543_1).sin()
+        + 0.000_010 * t * (628.307_6 * t + 4.249_0).sin()
+}
+
 pub fn julian_centuries(t_j2000_s: f64) -> f64 {
     t_j2000_s / (SECONDS_PER_DAY * DAYS_PER_JULIAN_CENTURY)
 }

@@ -31,6 +31,14 @@ pub struct Outputs {
     pub w_body_rad_s: [f64; 3],
     /// q_eiToBody (s, x, y, z).
     pub q_j2000_to_body: [f64; 4],
+    /// UTC, TT and TDB of the row, seconds since J2000 (of each scale).
+    pub t_utc_j2000_s: f64,
+    pub t_tt_j2000_s: f64,
+    pub t_tdb_j2000_s: f64,
+    /// `q_j2000_to_body` with the sign that makes W ≥ 0 (the lunar files' convention).
+    pub q_inertial_to_body_w_nonneg: [f64; 4],
+    /// Body rate wrt the inertial frame, body axes, deg/s.
+    pub w_body_deg_s: [f64; 3],
 }
 
 /// One output column: name, unit (FMI unit name), description, accessor and its inverse.
@@ -233,13 +241,77 @@ pub static COLUMNS: &[Column] = &[
 
 /// Writes rows as CSV with the column table's header. Values use Rust's shortest round-trip
 /// formatting, so a CSV read back gives the same f64 bit for bit.
-pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> std::io::Result<()> {
-    let header: Vec<&str> = COLUMNS.iter().map(|c| c.name).collect();
+/// The columns of a Moon-centred run, with the NESC lunar check cases' names (MI: Moon-centred,
+/// J2000 axes). The position, velocity and acceleration are the same quantities as the `ei*`
+/// columns: the state's own inertial frame, whichever the central body.
+pub static LUNAR_COLUMNS: &[Column] = &[
+    col!("elapsedTime_s", "s", "Simulation time since the scenario epoch", |o| o.time_s),
+    col!("j2000UtcTime_s", "s", "UTC seconds since J2000 (2000-01-01 12:00 UTC)", |o| o.t_utc_j2000_s),
+    col!("j2000TtTime_s", "s", "TT seconds since J2000", |o| o.t_tt_j2000_s),
+    col!("j2000TdbTime_s", "s", "TDB seconds since J2000 (periodic series from TT)", |o| o.t_tdb_j2000_s),
+    col!("miPosition_m_X", "m", "CoM position, central-body inertial (MI), X", |o| o.r_j2000_m[0]),
+    col!("miPosition_m_Y", "m", "CoM position, central-body inertial (MI), Y", |o| o.r_j2000_m[1]),
+    col!("miPosition_m_Z", "m", "CoM position, central-body inertial (MI), Z", |o| o.r_j2000_m[2]),
+    col!("miVelocity_m_s_X", "m/s", "CoM velocity, MI, X", |o| o.v_j2000_m_s[0]),
+    col!("miVelocity_m_s_Y", "m/s", "CoM velocity, MI, Y", |o| o.v_j2000_m_s[1]),
+    col!("miVelocity_m_s_Z", "m/s", "CoM velocity, MI, Z", |o| o.v_j2000_m_s[2]),
+    col!("miAccel_m_s2_X", "m/s2", "Total CoM acceleration, MI, X", |o| o.accel_j2000_m_s2[0]),
+    col!("miAccel_m_s2_Y", "m/s2", "Total CoM acceleration, MI, Y", |o| o.accel_j2000_m_s2[1]),
+    col!("miAccel_m_s2_Z", "m/s2", "Total CoM acceleration, MI, Z", |o| o.accel_j2000_m_s2[2]),
+    col!("quaternionWrtMi_W", "1", "Attitude quaternion MI to body (Hamilton), scalar, W >= 0", |o| o.q_inertial_to_body_w_nonneg[0]),
+    col!("quaternionWrtMi_X", "1", "Attitude quaternion MI to body, X", |o| o.q_inertial_to_body_w_nonneg[1]),
+    col!("quaternionWrtMi_Y", "1", "Attitude quaternion MI to body, Y", |o| o.q_inertial_to_body_w_nonneg[2]),
+    col!("quaternionWrtMi_Z", "1", "Attitude quaternion MI to body, Z", |o| o.q_inertial_to_body_w_nonneg[3]),
+    col!("bodyAngularRateWrtMi_deg_s_Roll", "deg/s", "Body rate wrt MI, body X", |o| o.w_body_deg_s[0]),
+    col!("bodyAngularRateWrtMi_deg_s_Pitch", "deg/s", "Body rate wrt MI, body Y", |o| o.w_body_deg_s[1]),
+    col!("bodyAngularRateWrtMi_deg_s_Yaw", "deg/s", "Body rate wrt MI, body Z", |o| o.w_body_deg_s[2]),
+];
+
+/// The CSV columns of a run about `central`.
+pub fn columns_for(central: crate::sim::scenario::CentralBody) -> &'static [Column] {
+    match central {
+        crate::sim::scenario::CentralBody::Earth => COLUMNS,
+        crate::sim::scenario::CentralBody::Moon => LUNAR_COLUMNS,
+    }
+}
+
+/// Every output column of the FMU, in value-reference order: [`COLUMNS`] then
+/// [`LUNAR_COLUMNS`] (index `i` ≥ `COLUMNS.len()` is `LUNAR_COLUMNS[i − COLUMNS.len()]`).
+pub fn all_columns() -> impl Iterator<Item = &'static Column> {
+    COLUMNS.iter().chain(LUNAR_COLUMNS.iter())
+}
+
+/// Column `i` of [`all_columns`].
+pub fn column(i: usize) -> &'static Column {
+    if i < COLUMNS.len() {
+        &COLUMNS[i]
+    } else {
+        &LUNAR_COLUMNS[i - COLUMNS.len()]
+    }
+}
+
+/// Number of [`all_columns`].
+pub fn n_all_columns() -> usize {
+    COLUMNS.len() + LUNAR_COLUMNS.len()
+}
+
+/// The Earth columns' CSV ([`COLUMNS`]).
+pub fn write_csv<W: Write>(w: W, rows: &[Outputs]) -> std::io::Result<()> {
+    write_csv_columns(w, rows, COLUMNS)
+}
+
+/// CSV of `rows` with the given columns.
+pub fn write_csv_columns<W: Write>(
+    mut w: W,
+    rows: &[Outputs],
+    columns: &[Column],
+) -> std::io::Result<()> {
+    let header: Vec<&str> = columns.iter().map(|c| c.name).collect();
     writeln!(w, "{}", header.join(","))?;
     let mut line = String::with_capacity(1024);
     for o in rows {
         line.clear();
-        for (i, c) in COLUMNS.iter().enumerate() {
+        for (i, c) in columns.iter().enumerate() {
             if i > 0 {
                 line.push(',');
             }
@@ -268,10 +340,22 @@ mod tests {
 
     #[test]
     fn names_are_unique() {
-        let mut names: Vec<_> = COLUMNS.iter().map(|c| c.name).collect();
+        let mut names: Vec<_> = all_columns().map(|c| c.name).collect();
         names.sort();
         names.dedup();
-        assert_eq!(names.len(), COLUMNS.len());
+        assert_eq!(names.len(), n_all_columns());
+    }
+
+    #[test]
+    fn lunar_column_setters_invert_their_accessors() {
+        for (i, c) in LUNAR_COLUMNS.iter().enumerate() {
+            let mut o = Outputs::default();
+            (c.set)(&mut o, 1000.0 + i as f64);
+            for (j, d) in LUNAR_COLUMNS.iter().enumerate() {
+                let expect = if i == j { 1000.0 + i as f64 } else { 0.0 };
+                assert_eq!((d.get)(&o), expect, "setting {} changed {}", c.name, d.name);
+            }
+        }
     }
 
     #[test]

@@ -18,6 +18,12 @@ pub struct Scenario {
     /// Case 1 only: log the Earth constants at 0 and the final time; no vehicle is flown.
     #[serde(default)]
     pub constants_only: bool,
+    /// The body the state is integrated about (default the Earth; the lunar cases the Moon).
+    #[serde(default, skip_serializing_if = "CentralBody::is_earth")]
+    pub central_body: CentralBody,
+    /// The Moon's models when it is the central body.
+    #[serde(default, skip_serializing_if = "MoonSpec::is_default")]
+    pub moon: MoonSpec,
     #[serde(default)]
     pub time: TimeSpec,
     #[serde(default)]
@@ -44,6 +50,55 @@ pub struct Scenario {
     pub loads: Vec<LoadSpec>,
     #[serde(default)]
     pub output: OutputSpec,
+}
+
+/// The central body of the integration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CentralBody {
+    /// Earth-centred J2000 ("EI"), the NESC orbital cases.
+    #[default]
+    Earth,
+    /// Moon-centred, J2000 axes ("MI"), the NESC lunar cases.
+    Moon,
+}
+
+impl CentralBody {
+    pub fn is_earth(&self) -> bool {
+        *self == CentralBody::Earth
+    }
+}
+
+/// GM of the Moon of the GRAIL field shipped (`moon_GRAIL150.gfc`'s header), m³/s².
+pub const GRAIL_GM_M3_S2: f64 = 4.902_799_806_931_69e12;
+
+/// The Moon as central body.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MoonSpec {
+    /// μ of the Moon's point mass and of the field's evaluation.
+    pub mu_m3_s2: f64,
+    /// Libration-angle file (MI → principal axes) in the data directory.
+    pub orientation: String,
+    /// A small extra rotation (rad, rotation vector in PA axes) applied after the libration
+    /// rotation: the lunar-frame sensitivity study (0 for the cases).
+    pub orientation_offset_rad: [f64; 3],
+}
+
+impl Default for MoonSpec {
+    fn default() -> Self {
+        Self {
+            mu_m3_s2: GRAIL_GM_M3_S2,
+            orientation: "de421_librations_2024_2031.bin".into(),
+            orientation_offset_rad: [0.0; 3],
+        }
+    }
+}
+
+impl MoonSpec {
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -164,8 +219,66 @@ pub struct VehicleSpec {
     pub mass_kg: f64,
     /// Centre of mass in the structural frame, metres.
     pub cm_structural_m: [f64; 3],
-    /// Inertia tensor about the centre of mass, structural axes, kg·m².
+    /// Inertia tensor about the centre of mass, structural axes, kg·m². Alternatively
+    /// `moments_kg_m2` and `products_of_inertia_kg_m2` (filled in here when the scenario is
+    /// read).
+    #[serde(default)]
     pub inertia_kg_m2: [[f64; 3]; 3],
+    /// Principal-diagonal moments [Ixx, Iyy, Izz], kg·m² (instead of `inertia_kg_m2`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moments_kg_m2: Option<[f64; 3]>,
+    /// Products of inertia [Ixy, Iyz, Izx], kg·m², in `products_convention`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub products_of_inertia_kg_m2: Option<[f64; 3]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub products_convention: Option<ProductsConvention>,
+}
+
+/// Sign convention of published products of inertia.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ProductsConvention {
+    /// Ixy = ∫xy dm (positive integrals): the tensor's off-diagonal entries are −Ixy, −Iyz, −Izx.
+    Aerospace,
+    /// The values are the tensor's off-diagonal entries themselves.
+    Tensor,
+}
+
+impl VehicleSpec {
+    /// Builds `inertia_kg_m2` from `moments_kg_m2` and the products (then clears them, so the
+    /// tensor is the one description left); an error names the conflicting keys.
+    pub fn resolve_inertia(&mut self) -> Result<(), String> {
+        let Some([ixx, iyy, izz]) = self.moments_kg_m2 else {
+            if self.products_of_inertia_kg_m2.is_some() || self.products_convention.is_some() {
+                return Err(
+                    "vehicle.products_of_inertia_kg_m2 / products_convention need vehicle.moments_kg_m2"
+                        .into(),
+                );
+            }
+            return Ok(());
+        };
+        if self.inertia_kg_m2 != [[0.0; 3]; 3] {
+            return Err("vehicle: give either inertia_kg_m2 or moments_kg_m2, not both".into());
+        }
+        let [pxy, pyz, pzx] = self.products_of_inertia_kg_m2.unwrap_or([0.0; 3]);
+        let sign = match (self.products_convention, self.products_of_inertia_kg_m2) {
+            (Some(ProductsConvention::Aerospace), _) => -1.0,
+            (Some(ProductsConvention::Tensor), _) => 1.0,
+            (None, Some(p)) if p != [0.0; 3] => {
+                return Err(
+                    "vehicle.products_convention (\"aerospace\" or \"tensor\") is required with nonzero products_of_inertia_kg_m2"
+                        .into(),
+                )
+            }
+            (None, _) => 1.0,
+        };
+        let (jxy, jyz, jzx) = (sign * pxy, sign * pyz, sign * pzx);
+        self.inertia_kg_m2 = [[ixx, jxy, jzx], [jxy, iyy, jyz], [jzx, jyz, izz]];
+        self.moments_kg_m2 = None;
+        self.products_of_inertia_kg_m2 = None;
+        self.products_convention = None;
+        Ok(())
+    }
 }
 
 impl VehicleSpec {
@@ -179,6 +292,9 @@ impl VehicleSpec {
                 [-6.96e6, 0.91e8, 5.90e5],
                 [-5.48e6, 5.90e5, 1.64e8],
             ],
+            moments_kg_m2: None,
+            products_of_inertia_kg_m2: None,
+            products_convention: None,
         }
     }
 }
@@ -229,6 +345,22 @@ pub struct AttitudeSpec {
     /// For `lvlh-plus-extra`: body rate relative to LVLH in body axes, deg/s.
     #[serde(default)]
     pub extra_rate_body_deg_s: [f64; 3],
+    /// For `inertial-body`: body rate with respect to the inertial frame (J2000 / MI), body
+    /// axes, deg/s.
+    #[serde(skip_serializing_if = "is_zero3")]
+    pub rate_wrt_inertial_body_deg_s: [f64; 3],
+    /// Initial attitude as a unit quaternion [W, X, Y, Z] (Hamilton, scalar first, inertial →
+    /// body, the `q_eiToBody`/`quaternionWrtMi` convention) instead of the Euler angles.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub quaternion_inertial_to_body: Option<[f64; 4]>,
+}
+
+fn is_zero3(v: &[f64; 3]) -> bool {
+    *v == [0.0; 3]
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl AttitudeSpec {
@@ -251,6 +383,8 @@ impl Default for AttitudeSpec {
             yaw_deg: 0.0,
             rate: InitialRate::Lvlh,
             extra_rate_body_deg_s: [0.0; 3],
+            rate_wrt_inertial_body_deg_s: [0.0; 3],
+            quaternion_inertial_to_body: None,
         }
     }
 }
@@ -299,6 +433,9 @@ impl Default for GravitySpec {
 pub struct ThirdBodySpec {
     pub sun: bool,
     pub moon: bool,
+    /// The Earth as a third body (Moon-centred scenarios only).
+    #[serde(skip_serializing_if = "is_false")]
+    pub earth: bool,
     /// Ephemeris file name in the data directory.
     pub ephemeris: String,
     /// Which Sun/Moon gravitational parameters go with it.
@@ -322,6 +459,7 @@ impl Default for ThirdBodySpec {
         Self {
             sun: false,
             moon: false,
+            earth: false,
             ephemeris: "de405_1990_2060.bin".into(),
             gm: ThirdBodyGm::Reference,
         }
@@ -442,7 +580,7 @@ impl Scenario {
 
     /// Parse TOML; errors carry the line and column of the problem.
     pub fn from_toml(text: &str, source_name: &str) -> Result<Self, ScenarioError> {
-        let sc: Scenario = toml::from_str(text).map_err(|e| {
+        let mut sc: Scenario = toml::from_str(text).map_err(|e| {
             let msg = e.message().to_string();
             let loc = e
                 .span()
@@ -458,6 +596,12 @@ impl Scenario {
                 message: format!("{loc}{msg}"),
             }
         })?;
+        sc.vehicle
+            .resolve_inertia()
+            .map_err(|m| ScenarioError::Invalid {
+                scenario: sc.name.clone(),
+                message: m,
+            })?;
         sc.validate()?;
         Ok(sc)
     }
@@ -545,9 +689,13 @@ impl Scenario {
                 return Err(bad("vehicle.inertia_kg_m2 is not positive definite".into()));
             }
             let r = nalgebra::Vector3::from(self.orbit.position_j2000_m);
-            if r.norm() < 6.0e6 {
+            let (r_min, body) = match self.central_body {
+                CentralBody::Earth => (6.0e6, "the Earth"),
+                CentralBody::Moon => (1.7e6, "the Moon"),
+            };
+            if r.norm() < r_min {
                 return Err(bad(format!(
-                    "orbit.position_j2000_m is inside the Earth (|r| = {} m)",
+                    "orbit.position_j2000_m is inside {body} (|r| = {} m)",
                     r.norm()
                 )));
             }
@@ -605,10 +753,65 @@ impl Scenario {
                 return Err(bad("drag.cd and drag.area_m2 must be ≥ 0".into()));
             }
         }
+        self.validate_central_body().map_err(bad)?;
         for (k, l) in self.loads.iter().enumerate() {
             finite(&format!("loads[{k}].value"), &l.value)?;
             if !(l.start_s.is_finite() && l.end_s.is_finite() && l.end_s >= l.start_s) {
                 return Err(bad(format!("loads[{k}]: need finite start_s ≤ end_s")));
+            }
+        }
+        Ok(())
+    }
+
+    /// The models that exist for one central body only, and the attitude options.
+    fn validate_central_body(&self) -> Result<(), String> {
+        let a = &self.attitude;
+        if !a.rate_wrt_inertial_body_deg_s.iter().all(|v| v.is_finite()) {
+            return Err("attitude.rate_wrt_inertial_body_deg_s must be finite".into());
+        }
+        if let Some(q) = a.quaternion_inertial_to_body {
+            let n = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(q.iter().all(|v| v.is_finite()) && (n - 1.0).abs() < 1e-9) {
+                return Err(format!(
+                    "attitude.quaternion_inertial_to_body must be a unit quaternion, got {q:?} (norm {n})"
+                ));
+            }
+            if !matches!(a.rate, InitialRate::InertialBody | InitialRate::InertialZero) {
+                return Err(
+                    "attitude.quaternion_inertial_to_body needs rate = \"inertial-body\" or \"inertial-zero\""
+                        .into(),
+                );
+            }
+        }
+        match self.central_body {
+            CentralBody::Earth => {
+                if self.third_body.earth {
+                    return Err("third_body.earth needs central_body = \"moon\"".into());
+                }
+                if !self.moon.is_default() {
+                    return Err("[moon] settings need central_body = \"moon\"".into());
+                }
+            }
+            CentralBody::Moon => {
+                let m = &self.moon;
+                if !(m.mu_m3_s2.is_finite() && m.mu_m3_s2 > 0.0) {
+                    return Err(format!("moon.mu_m3_s2 must be > 0, got {}", m.mu_m3_s2));
+                }
+                if !m.orientation_offset_rad.iter().all(|v| v.is_finite()) {
+                    return Err("moon.orientation_offset_rad must be finite".into());
+                }
+                if self.third_body.moon {
+                    return Err(
+                        "third_body.moon with central_body = \"moon\": the Moon is the central body (use third_body.earth)"
+                            .into(),
+                    );
+                }
+                if self.atmosphere.model != AtmosphereModelKind::None || self.drag.enabled {
+                    return Err("the Moon has no atmosphere model: atmosphere.model must be \"none\" and drag off".into());
+                }
+                if self.earth.polar_motion {
+                    return Err("earth.polar_motion has no meaning with central_body = \"moon\"".into());
+                }
             }
         }
         Ok(())
@@ -652,6 +855,12 @@ pub const CASES: &[(&str, &str)] = &[
     ("10D", include_str!("../../cases/10D.toml")),
     ("FULL", include_str!("../../cases/FULL.toml")),
     ("closed-loop", include_str!("../../cases/closed-loop.toml")),
+    // The NESC lunar check cases (issue 17), Moon-centred.
+    ("CC03", include_str!("../../cases/CC03.toml")),
+    ("CC04", include_str!("../../cases/CC04.toml")),
+    ("CC05A", include_str!("../../cases/CC05A.toml")),
+    ("CC08", include_str!("../../cases/CC08.toml")),
+    ("CC08A", include_str!("../../cases/CC08A.toml")),
 ];
 
 /// Look up an embedded case by id (case-insensitive).
@@ -673,8 +882,9 @@ mod tests {
             let sc = case(id).unwrap_or_else(|e| panic!("{e}"));
             assert_eq!(sc.name, *id);
         }
-        // The book's 27 rows (1 … 10D and FULL), 8A/8B-station, closed-loop (issue 10).
-        assert_eq!(CASES.len(), 30);
+        // The book's 27 rows (1 … 10D and FULL), 8A/8B-station, closed-loop (issue 10), the
+        // five lunar cases (issue 17).
+        assert_eq!(CASES.len(), 35);
     }
 
     #[test]

@@ -10,8 +10,11 @@ use crate::environment::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
 use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
+use crate::environment::moon_orientation::MoonOrientation;
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
-use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler};
+use crate::frames::attitude::{
+    initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate,
+};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
 use crate::frames::geodetic::fixed_to_geodetic;
 use crate::frames::time::TimeModel;
@@ -23,8 +26,8 @@ use crate::sim::dynamics::{
 use crate::sim::integrator::{rk4_step, BulirschStoer};
 use crate::sim::outputs::Outputs;
 use crate::sim::scenario::{
-    AtmosphereModelKind, GravityModelKind, IntegratorKind, LoadFrame, LoadKind, Scenario,
-    ScenarioError, Scheduling, ThirdBodyGm,
+    AtmosphereModelKind, CentralBody, GravityModelKind, IntegratorKind, LoadFrame, LoadKind,
+    Scenario, ScenarioError, Scheduling, ThirdBodyGm,
 };
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -133,6 +136,32 @@ struct Models {
     drag_cda_over_m: Option<f64>,
     /// Gravity-gradient torque on, and where its tensor comes from.
     gg_torque: Option<GradientSource>,
+    /// The Moon as central body (then the state is Moon-centred, MI axes = J2000 axes, and
+    /// the harmonics are evaluated in the Moon's principal-axis frame).
+    moon_central: Option<MoonCentral>,
+}
+
+/// The Moon-centred models.
+#[derive(Debug, Clone)]
+struct MoonCentral {
+    orientation: Arc<MoonOrientation>,
+    /// Extra PA rotation of the sensitivity study (`moon.orientation_offset_rad`), if any.
+    offset: Option<Mat3>,
+    earth: bool,
+    gm_earth: f64,
+}
+
+/// Mean radius of the Moon (IAU), m: the altitude output of Moon-centred runs.
+pub const MOON_MEAN_RADIUS_M: f64 = 1_737_400.0;
+
+/// Frame rotation (v' = R v) by the rotation vector `w` (rad): Rodrigues' formula.
+fn frame_rotation(w: &Vec3) -> Mat3 {
+    let a = w.norm();
+    if a == 0.0 {
+        return Mat3::identity();
+    }
+    let k = crate::math::skew(&(w / a));
+    Mat3::identity() - a.sin() * k + (1.0 - a.cos()) * k * k
 }
 
 /// The gradient tensor of the gravity-gradient torque (scenario `gravity.gradient_degree` and
@@ -184,6 +213,8 @@ struct TimeMemo {
     earth: Option<EarthAttitude>,
     /// Geocentric Sun and Moon positions, J2000, m.
     sun_moon: Option<(Vec3, Vec3)>,
+    /// Moon-centred runs: MI → PA rotation and the Moon-centred Sun and Earth (m).
+    moon: Option<(Mat3, Vec3, Vec3)>,
 }
 
 #[derive(Debug, Clone)]
@@ -252,16 +283,33 @@ impl Simulation {
             }
         };
         let g = &sc.gravity;
+        let moon_is_central = sc.central_body == CentralBody::Moon;
+        // The central body's μ: the field is evaluated with it, too.
+        let mu = if moon_is_central {
+            sc.moon.mu_m3_s2
+        } else {
+            sc.earth.mu_m3_s2
+        };
         let (harmonics, gradient_harmonics) = match g.model {
             GravityModelKind::PointMass => (None, None),
             GravityModelKind::SphericalHarmonics => {
                 let path = data.file(&g.field);
                 let field =
                     GravityField::from_gfc_file(&path).map_err(|e| data_err(e.to_string()))?;
+                // A field of the wrong body would run silently with the wrong radius.
+                let lunar_field = field.radius_m < 3.0e6;
+                if lunar_field != moon_is_central {
+                    return Err(data_err(format!(
+                        "gravity.field {}: reference radius {} m is not a field of the central body ({:?})",
+                        path.display(),
+                        field.radius_m,
+                        sc.central_body
+                    )));
+                }
                 // The reference evaluates the field with the point-mass μ (see gravity module).
                 let evaluator = |degree, order| {
                     SphericalHarmonicGravity::new(&field, degree, order)
-                        .map(|sh| sh.with_gm(sc.earth.mu_m3_s2))
+                        .map(|sh| sh.with_gm(mu))
                         .map_err(|e| data_err(format!("{}: {e}", path.display())))
                 };
                 let truncated = g.gravity_gradient_torque
@@ -284,10 +332,17 @@ impl Simulation {
                 GradientSource::Central
             }
         });
-        let ephemeris = if sc.third_body.sun || sc.third_body.moon {
+        let ephemeris = if sc.third_body.sun || sc.third_body.moon || sc.third_body.earth {
             let path = data.file(&sc.third_body.ephemeris);
             let e = Ephemeris::load(&path).map_err(|e| data_err(e.to_string()))?;
-            let (t0, t1) = (time.tdb_j2000_s(0.0), time.tdb_j2000_s(sc.run.duration_s));
+            let (t0, t1) = if moon_is_central {
+                (
+                    time.tdb_series_j2000_s(0.0),
+                    time.tdb_series_j2000_s(sc.run.duration_s),
+                )
+            } else {
+                (time.tdb_j2000_s(0.0), time.tdb_j2000_s(sc.run.duration_s))
+            };
             e.check_covers(t0, t1)
                 .map_err(|e| data_err(e.to_string()))?;
             Some(Arc::new(e))
@@ -297,6 +352,27 @@ impl Simulation {
         let (gm_sun, gm_moon) = match (&ephemeris, sc.third_body.gm) {
             (Some(e), ThirdBodyGm::Ephemeris) => (e.gm_sun_m3_s2(), e.gm_moon_m3_s2()),
             _ => (JEOD_GM_SUN_M3_S2, JEOD_GM_MOON_M3_S2),
+        };
+        let moon_central = if moon_is_central {
+            let path = data.file(&sc.moon.orientation);
+            let o = MoonOrientation::load(&path).map_err(|e| data_err(e.to_string()))?;
+            o.check_covers(
+                time.tdb_series_j2000_s(0.0),
+                time.tdb_series_j2000_s(sc.run.duration_s),
+            )
+            .map_err(|e| data_err(e.to_string()))?;
+            let w = Vec3::from(sc.moon.orientation_offset_rad);
+            Some(MoonCentral {
+                orientation: Arc::new(o),
+                offset: (w != Vec3::zeros()).then(|| frame_rotation(&w)),
+                earth: sc.third_body.earth,
+                gm_earth: match (&ephemeris, sc.third_body.gm) {
+                    (Some(e), ThirdBodyGm::Ephemeris) => e.gm_earth_m3_s2(),
+                    _ => sc.earth.mu_m3_s2,
+                },
+            })
+        } else {
+            None
         };
         let atmosphere = match sc.atmosphere.model {
             AtmosphereModelKind::None => None,
@@ -314,7 +390,7 @@ impl Simulation {
             .enabled
             .then(|| sc.drag.cd * sc.drag.area_m2 / sc.vehicle.mass_kg);
         let models = Models {
-            mu: sc.earth.mu_m3_s2,
+            mu,
             mp,
             time,
             earth: EarthOrientation::new(time, mode),
@@ -328,18 +404,34 @@ impl Simulation {
             atmosphere,
             drag_cda_over_m,
             gg_torque,
+            moon_central,
         };
         let r = Vec3::from(sc.orbit.position_j2000_m);
         let vel = Vec3::from(sc.orbit.velocity_j2000_m_s);
-        let extra = Vec3::from(sc.attitude.extra_rate_body_deg_s).map(f64::to_radians);
-        let (t_body, w) = initial_attitude(
-            &r,
-            &vel,
-            sc.attitude.sequence,
-            &sc.attitude.angles_rad(),
-            sc.attitude.rate,
-            &extra,
-        );
+        let extra = match sc.attitude.rate {
+            InitialRate::InertialBody => sc.attitude.rate_wrt_inertial_body_deg_s,
+            _ => sc.attitude.extra_rate_body_deg_s,
+        };
+        let extra = Vec3::from(extra).map(f64::to_radians);
+        let (t_body, w) = match sc.attitude.quaternion_inertial_to_body {
+            // Validation allowed only the rates that need no LVLH frame here.
+            Some([qw, qx, qy, qz]) => (
+                Quat::new(qw, qx, qy, qz).normalized().to_transform(),
+                if sc.attitude.rate == InitialRate::InertialBody {
+                    extra
+                } else {
+                    Vec3::zeros()
+                },
+            ),
+            None => initial_attitude(
+                &r,
+                &vel,
+                sc.attitude.sequence,
+                &sc.attitude.angles_rad(),
+                sc.attitude.rate,
+                &extra,
+            ),
+        };
         let state = BodyState {
             r_j2000_m: r,
             v_j2000_m_s: vel,
@@ -745,8 +837,27 @@ impl Simulation {
         let q = st.q_j2000_to_body;
         let t_fixed = ev.t_j2000_to_fixed.unwrap_or_else(Mat3::identity);
         let r_fixed = t_fixed * r;
-        let geo = fixed_to_geodetic(&r_fixed);
+        let moon_central = self.models.moon_central.is_some();
+        let geo = if moon_central {
+            // Selenocentric spherical latitude, longitude (PA frame) and height above the mean
+            // radius: the Moon has no reference ellipsoid here.
+            crate::frames::geodetic::Geodetic {
+                lat_rad: (r_fixed.z / r_fixed.norm()).asin(),
+                lon_rad: r_fixed.y.atan2(r_fixed.x),
+                alt_m: r_fixed.norm() - MOON_MEAN_RADIUS_M,
+            }
+        } else {
+            fixed_to_geodetic(&r_fixed)
+        };
         let air = ev.air.unwrap_or_default();
+        let time = &self.models.time;
+        let t_tdb = if moon_central {
+            time.tdb_series_j2000_s(self.t)
+        } else {
+            time.tdb_j2000_s(self.t)
+        };
+        // The lunar files publish W ≥ 0 (q and −q are the same attitude).
+        let sign = if q.s < 0.0 { -1.0 } else { 1.0 };
         Outputs {
             time_s: self.t,
             r_j2000_m: r.into(),
@@ -765,6 +876,11 @@ impl Simulation {
             euler_j2000_rad: [e_ei.roll, e_ei.pitch, e_ei.yaw],
             w_body_rad_s: st.w_body_rad_s.into(),
             q_j2000_to_body: [q.s, q.v.x, q.v.y, q.v.z],
+            t_utc_j2000_s: time.utc_j2000_s(self.t),
+            t_tt_j2000_s: time.tt_j2000_s(self.t),
+            t_tdb_j2000_s: t_tdb,
+            q_inertial_to_body_w_nonneg: [q.s, q.v.x, q.v.y, q.v.z].map(|c| sign * c),
+            w_body_deg_s: st.w_body_rad_s.map(f64::to_degrees).into(),
         }
     }
 
@@ -860,6 +976,9 @@ impl Models {
         scratch: &mut Scratch,
         for_output: bool,
     ) -> Evaluation {
+        if let Some(mc) = &self.moon_central {
+            return self.evaluate_moon(mc, t, state, ctx, scratch);
+        }
         let r = &state.r_j2000_m;
         let mut ev = Evaluation::default();
         let need_earth = self.earth_in_derivative
@@ -886,6 +1005,7 @@ impl Models {
                         eph.geocentric_sun_moon_positions_j2000(self.time.tdb_j2000_s(t))
                             .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)))
                     }),
+                    moon: None,
                 };
                 scratch.time_memo[scratch.memo_next] = Some(m);
                 scratch.memo_next = 1 - scratch.memo_next;
@@ -973,6 +1093,115 @@ impl Models {
         ev.loads = Loads {
             grav_accel_j2000: grav,
             nongrav_accel_j2000: nongrav,
+            torque_body: torque,
+        };
+        ev
+    }
+}
+
+impl Models {
+    /// The Moon-centred evaluation: the field in the principal-axis frame of the libration
+    /// angles, Sun and Earth third bodies (with the indirect term, Battin's form) at TDB from
+    /// the periodic series, applied loads. Every model at every derivative call (no held
+    /// quantities: the Moon's models are pure functions of time and state).
+    fn evaluate_moon(
+        &self,
+        mc: &MoonCentral,
+        t: f64,
+        state: &BodyState,
+        ctx: &StepContext,
+        scratch: &mut Scratch,
+    ) -> Evaluation {
+        let r = &state.r_j2000_m;
+        let memo = scratch
+            .time_memo
+            .iter()
+            .flatten()
+            .find(|m| m.t == t && m.moon.is_some())
+            .and_then(|m| m.moon);
+        let (t_mi_to_pa, sun_m, earth_m) = match memo {
+            Some(m) => m,
+            None => {
+                let tdb = self.time.tdb_series_j2000_s(t);
+                // NaN (→ a non-finite-state error) outside the data windows.
+                let nan = Vec3::repeat(f64::NAN);
+                let mut m = mc
+                    .orientation
+                    .t_mi_to_pa(tdb)
+                    .unwrap_or_else(|_| Mat3::repeat(f64::NAN));
+                if let Some(off) = &mc.offset {
+                    m = off * m;
+                }
+                let (sun, earth) = match &self.ephemeris {
+                    Some(eph) => eph
+                        .selenocentric_sun_earth_positions_j2000(tdb)
+                        .unwrap_or((nan, nan)),
+                    None => (nan, nan),
+                };
+                let v = (m, sun, earth);
+                scratch.time_memo[scratch.memo_next] = Some(TimeMemo {
+                    t,
+                    pn_epoch: f64::NAN,
+                    earth: None,
+                    sun_moon: None,
+                    moon: Some(v),
+                });
+                scratch.memo_next = 1 - scratch.memo_next;
+                v
+            }
+        };
+        let mut ev = Evaluation {
+            t_j2000_to_fixed: Some(t_mi_to_pa),
+            ..Default::default()
+        };
+        let mut gradient_pa = None;
+        let mut grav = match &mut scratch.harmonics {
+            Some(sh) => {
+                let rp = t_mi_to_pa * r;
+                let a = match (self.gg_torque, &mut scratch.gradient_harmonics) {
+                    (Some(GradientSource::Field), _) => {
+                        let g = sh.evaluate_with_gradient(&rp);
+                        gradient_pa = g.gradient;
+                        g.acceleration
+                    }
+                    (Some(GradientSource::Truncated), Some(shg)) => {
+                        gradient_pa = shg.evaluate_with_gradient(&rp).gradient;
+                        sh.acceleration(&rp)
+                    }
+                    _ => sh.acceleration(&rp),
+                };
+                t_mi_to_pa.transpose() * a
+            }
+            None => point_mass_gravity(r, self.mu),
+        };
+        if self.sun {
+            grav += third_body_accel(r, &sun_m, self.gm_sun);
+        }
+        if mc.earth {
+            grav += third_body_accel(r, &earth_m, mc.gm_earth);
+        }
+        let t_body = state.t_j2000_to_body();
+        let force_mi = t_body.transpose() * ctx.force_body_n + ctx.force_j2000_n;
+        let mut torque = ctx.torque_body_nm;
+        if self.gg_torque.is_some() {
+            torque += match gradient_pa {
+                Some(g) => {
+                    let tb_p = t_body * t_mi_to_pa.transpose();
+                    crate::environment::gravity_torque::tensor_torque(
+                        &(tb_p * g * tb_p.transpose()),
+                        &self.mp.inertia_kg_m2,
+                    )
+                }
+                None => crate::environment::gravity_torque::spherical_earth_torque(
+                    &(t_body * r),
+                    self.mu,
+                    &self.mp.inertia_kg_m2,
+                ),
+            };
+        }
+        ev.loads = Loads {
+            grav_accel_j2000: grav,
+            nongrav_accel_j2000: force_mi / self.mp.mass_kg,
             torque_body: torque,
         };
         ev
