@@ -1,7 +1,8 @@
 //! Whole-simulation cost through the public API: one RK4 step (`advance_to(t + h)`) of case
 //! FULL and of simpler cases for comparison, one output row, and whole 8-hour cases at the
 //! reference step (32 Hz). Run with `cargo bench --bench simulation`; the whole-case group
-//! alone takes about a minute (`cargo bench --bench simulation -- "whole case"`).
+//! alone takes about a minute (`cargo bench --bench simulation -- "whole case"`); the lunar
+//! case CC08's 7 days: `cargo bench --bench simulation -- lunar`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use sixdof::sim::scenario;
@@ -80,5 +81,27 @@ fn whole_case(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, one_step, outputs, whole_case);
+/// The lunar case CC08 (issue 17): 7 days about the Moon at the case's RK4 step, GRAIL 8×8 in
+/// the DE421 PA frame, DE440 Sun and Earth, 10 081 output rows
+/// (`cargo bench --bench simulation -- "lunar"`).
+fn lunar_case(c: &mut Criterion) {
+    let mut g = c.benchmark_group("lunar whole case");
+    g.sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(20));
+    let sc = scenario::case("CC08").expect("case");
+    let data = DataDir::default_for_cli();
+    g.bench_function(
+        format!("CC08, 7 days, h = {} s", sc.integrator.step_s),
+        |b| {
+            b.iter(|| {
+                let mut sim = Simulation::new(&sc, &data).expect("builds");
+                sim.run(|_| {}).expect("runs")
+            })
+        },
+    );
+    g.finish();
+}
+
+criterion_group!(benches, one_step, outputs, whole_case, lunar_case);
 criterion_main!(benches);

@@ -79,6 +79,6 @@ fn the_fmi_crate_reads_the_model_description() {
     assert_eq!(de.step_size(), Some(60.0));
     assert_eq!(
         md.model_structure.outputs.unknowns.len(),
-        sixdof::sim::outputs::COLUMNS.len() - 1
+        sixdof::sim::outputs::n_all_columns() - 1
     );
 }

@@ -6,7 +6,7 @@
 mod fmu_common;
 
 use sixdof::fmi2::master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
-use sixdof::sim::outputs::{Outputs, COLUMNS};
+use sixdof::sim::outputs::{all_columns, Outputs};
 use sixdof::sim::scenario;
 use sixdof::sim::simulation::{DataDir, Simulation};
 
@@ -20,7 +20,7 @@ fn library_rows(case: &str) -> Vec<Outputs> {
 fn assert_bit_identical(case: &str, fmu: &[Outputs], lib: &[Outputs]) {
     assert_eq!(fmu.len(), lib.len(), "case {case}: row count");
     for (k, (a, b)) in fmu.iter().zip(lib).enumerate() {
-        for c in COLUMNS {
+        for c in all_columns() {
             let (x, y) = ((c.get)(a), (c.get)(b));
             assert!(
                 x.to_bits() == y.to_bits(),
@@ -140,5 +140,14 @@ fn model_rich_cases_for_an_hour_are_bit_identical() {
         )
         .unwrap_or_else(|e| panic!("case {case} through the FMU: {e:#}"));
         assert_bit_identical(case, &fmu, &lib);
+    }
+}
+
+#[test]
+fn lunar_cases_through_the_fmu_are_bit_identical() {
+    // Moon-centred (issue 17): CC08's 7 days and CC05A's 8 h with the Sun and Earth.
+    for case in ["CC08", "CC05A"] {
+        let lib = library_rows(case);
+        assert_bit_identical(case, &through_fmu(case, false, None), &lib);
     }
 }

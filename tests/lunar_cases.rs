@@ -232,6 +232,20 @@ fn check_case(id: &str, goal_m: Option<f64>) -> Vec<Outputs> {
     rk4
 }
 
+/// The lunar-frame sensitivity: the PA frame turned by 1e-6 rad (the book's DE421-vs-DE440
+/// estimate) about PA axis `axis`; the largest position difference over the case.
+fn frame_sensitivity(id: &str, rows: &[Outputs], axis: usize) -> f64 {
+    let mut sc = case(id).unwrap();
+    sc.moon.orientation_offset_rad[axis] = 1e-6;
+    let d = max_pos_diff(rows, &run(&sc));
+    println!(
+        "{id}: PA frame turned by 1e-6 rad about PA axis {}: max position difference {d:.3e} m",
+        ["x", "y", "z"][axis]
+    );
+    assert!(d > 0.0);
+    d
+}
+
 #[test]
 fn cc03_integration_error_invariants_and_field_degree() {
     let rows = check_case("CC03", Some(1e-2));
@@ -241,6 +255,7 @@ fn cc03_integration_error_invariants_and_field_degree() {
     let d = max_pos_diff(&rows, &low);
     println!("CC03: 150x150 vs 8x8 field, max position difference over 8 h {d:.3e} m");
     assert!(d > 1.0, "{d}");
+    frame_sensitivity("CC03", &rows, 2);
 }
 
 #[test]
@@ -263,54 +278,60 @@ fn cc04_integration_error_energy_and_vo_attitude() {
     });
     println!("CC04 point mass: orbital energy {de:.2e}, angular momentum {dh:.2e} relative over 8 h");
     assert!(de < 1e-11 && dh < 1e-11, "{de} {dh}");
-    // VO-held attitude: body X starts along VO X; the pitch rate is 0.03788°/s, the orbit's
-    // own rate h/r² ≈ 0.03792°/s, so the body falls behind VO by ∫(h/r² − ω_y) dt.
+    // VO-held attitude against the orbit's own rate. The book's pitch rate is 0.03788°/s, the
+    // orbit's h/r² ≈ 0.03792°/s. With the Apollo products of inertia the torque-free body does
+    // not keep its pitch rate (Euler's equations couple it into roll and yaw), so the check of
+    // the rate bookkeeping is made on the same vehicle with its products removed: then body Y
+    // keeps 0.03788°/s about the initial orbit normal, and the body falls behind VO in pitch
+    // by ∫(h/r² − 0.03788°/s) dt (the orbit normal's own slow precession under the 8×8 field
+    // enters the pitch angle only at second order).
+    let mut sc = case("CC04").unwrap();
+    let j = sc.vehicle.inertia_kg_m2;
+    sc.vehicle.inertia_kg_m2 = [[j[0][0], 0.0, 0.0], [0.0, j[1][1], 0.0], [0.0, 0.0, j[2][2]]];
+    let principal = run(&sc);
+    let omega_y = -sc.attitude.rate_wrt_inertial_body_deg_s[1].to_radians();
+    let orbit_rate = |o: &Outputs| {
+        let (r, v) = (Vec3::from(o.r_j2000_m), Vec3::from(o.v_j2000_m_s));
+        r.cross(&v).norm() / r.norm_squared()
+    };
     let mut lag = 0.0;
     let mut worst = 0.0f64;
-    for k in 1..rows.len() {
-        let rate = |o: &Outputs| {
-            let (r, v) = (Vec3::from(o.r_j2000_m), Vec3::from(o.v_j2000_m_s));
-            r.cross(&v).norm() / r.norm_squared()
-        };
-        let dt = rows[k].time_s - rows[k - 1].time_s;
-        let wy = |o: &Outputs| -o.w_body_rad_s[1];
-        lag += 0.5 * dt * (rate(&rows[k]) - wy(&rows[k]) + rate(&rows[k - 1]) - wy(&rows[k - 1]));
-        worst = worst.max((rows[k].euler_lvlh_rad[1] - lag).abs());
+    for k in 1..principal.len() {
+        let (a, b) = (&principal[k - 1], &principal[k]);
+        lag += 0.5 * (b.time_s - a.time_s) * (orbit_rate(a) + orbit_rate(b) - 2.0 * omega_y);
+        worst = worst.max((b.euler_lvlh_rad[1] - lag).abs());
     }
-    let last = rows.last().unwrap();
+    let coupled = rows.last().unwrap().euler_lvlh_rad;
     println!(
-        "CC04 VO attitude: pitch wrt VO after 8 h {:.4} deg, integrated lag of the body rate behind the orbit rate {:.4} deg, largest difference {:.2e} deg",
-        last.euler_lvlh_rad[1].to_degrees(),
+        "CC04 VO attitude (principal axes): pitch wrt VO after 8 h {:.5} deg, integrated lag of the body rate behind h/r² {:.5} deg, largest difference {:.2e} deg; with the book's products the body leaves VO by roll {:.3}, pitch {:.3}, yaw {:.3} deg",
+        principal.last().unwrap().euler_lvlh_rad[1].to_degrees(),
         lag.to_degrees(),
-        worst.to_degrees()
+        worst.to_degrees(),
+        coupled[0].to_degrees(),
+        coupled[1].to_degrees(),
+        coupled[2].to_degrees()
     );
-    assert!(lag.abs() > 1e-3, "{lag}");
-    assert!(worst < 0.05 * lag.abs(), "{worst} vs {lag}");
+    assert!(lag > 1e-3, "{lag}");
+    assert!(worst < 1e-2 * lag, "{worst} vs {lag}");
+    frame_sensitivity("CC04", &rows, 2);
 }
 
 #[test]
 fn cc05a_integration_error_and_invariants() {
-    check_case("CC05A", Some(1e-2));
+    let rows = check_case("CC05A", Some(1e-2));
+    frame_sensitivity("CC05A", &rows, 2);
 }
 
 #[test]
 fn cc08_integration_error_invariants_and_lunar_frame_sensitivity() {
     let rows = check_case("CC08", Some(1e-2));
     for axis in 0..3 {
-        let mut sc = case("CC08").unwrap();
-        sc.moon.orientation_offset_rad[axis] = 1e-6;
-        let d = max_pos_diff(&rows, &run(&sc));
-        println!("CC08: PA frame turned by 1e-6 rad about PA axis {axis}: max position difference over 7 days {d:.3e} m");
-        assert!(d > 0.0);
+        frame_sensitivity("CC08", &rows, axis);
     }
 }
 
 #[test]
 fn cc08a_integration_error_and_invariants() {
     let rows = check_case("CC08A", Some(1e-2));
-    let mut sc = case("CC08A").unwrap();
-    sc.moon.orientation_offset_rad[2] = 1e-6;
-    let d = max_pos_diff(&rows, &run(&sc));
-    println!("CC08A: PA frame turned by 1e-6 rad about PA z: max position difference over 7 days {d:.3e} m");
-    assert!(d > 0.0);
+    frame_sensitivity("CC08A", &rows, 2);
 }

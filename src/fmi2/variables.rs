@@ -623,7 +623,10 @@ mod tests {
             .filter(|v| v.causality == Causality::Output)
             .map(|v| v.name)
             .collect();
-        let cols: Vec<&str> = COLUMNS.iter().skip(1).map(|c| c.name).collect();
+        let cols: Vec<&str> = crate::sim::outputs::all_columns()
+            .skip(1)
+            .map(|c| c.name)
+            .collect();
         assert_eq!(outs, cols);
     }
 
