@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{7c667f3e-8172-53c3-2f85-5bd92bfd1020}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{e315bbcc-3a51-5b6e-6f5b-77b3fc90123d}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -43,6 +43,9 @@
     </Unit>
     <Unit name="deg">
       <BaseUnit rad="1" factor="0.017453292519943295"/>
+    </Unit>
+    <Unit name="deg/s">
+      <BaseUnit s="-1" rad="1" factor="0.017453292519943295"/>
     </Unit>
   </UnitDefinitions>
   <LogCategories>
@@ -278,6 +281,66 @@
     <ScalarVariable name="q_eiToBody_z" valueReference="1035" description="Attitude quaternion J2000 to body, z" causality="output" variability="continuous" initial="calculated">
       <Real unit="1"/>
     </ScalarVariable>
+    <ScalarVariable name="elapsedTime_s" valueReference="1036" description="Simulation time since the scenario epoch" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="j2000UtcTime_s" valueReference="1037" description="UTC seconds since J2000 (2000-01-01 12:00 UTC)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="j2000TtTime_s" valueReference="1038" description="TT seconds since J2000" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="j2000TdbTime_s" valueReference="1039" description="TDB seconds since J2000 (periodic series from TT)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miPosition_m_X" valueReference="1040" description="CoM position, central-body inertial (MI), X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="miPosition_m_Y" valueReference="1041" description="CoM position, central-body inertial (MI), Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="miPosition_m_Z" valueReference="1042" description="CoM position, central-body inertial (MI), Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="miVelocity_m_s_X" valueReference="1043" description="CoM velocity, MI, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miVelocity_m_s_Y" valueReference="1044" description="CoM velocity, MI, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miVelocity_m_s_Z" valueReference="1045" description="CoM velocity, MI, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="miAccel_m_s2_X" valueReference="1046" description="Total CoM acceleration, MI, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="miAccel_m_s2_Y" valueReference="1047" description="Total CoM acceleration, MI, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="miAccel_m_s2_Z" valueReference="1048" description="Total CoM acceleration, MI, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m/s2"/>
+    </ScalarVariable>
+    <ScalarVariable name="quaternionWrtMi_W" valueReference="1049" description="Attitude quaternion MI to body (Hamilton), scalar, W &gt;= 0" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="quaternionWrtMi_X" valueReference="1050" description="Attitude quaternion MI to body, X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="quaternionWrtMi_Y" valueReference="1051" description="Attitude quaternion MI to body, Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="quaternionWrtMi_Z" valueReference="1052" description="Attitude quaternion MI to body, Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="bodyAngularRateWrtMi_deg_s_Roll" valueReference="1053" description="Body rate wrt MI, body X" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="bodyAngularRateWrtMi_deg_s_Pitch" valueReference="1054" description="Body rate wrt MI, body Y" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="bodyAngularRateWrtMi_deg_s_Yaw" valueReference="1055" description="Body rate wrt MI, body Z" causality="output" variability="continuous" initial="calculated">
+      <Real unit="deg/s"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -316,6 +379,26 @@
       <Unknown index="73"/>
       <Unknown index="74"/>
       <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="41"/>
@@ -353,6 +436,26 @@
       <Unknown index="73"/>
       <Unknown index="74"/>
       <Unknown index="75"/>
+      <Unknown index="76"/>
+      <Unknown index="77"/>
+      <Unknown index="78"/>
+      <Unknown index="79"/>
+      <Unknown index="80"/>
+      <Unknown index="81"/>
+      <Unknown index="82"/>
+      <Unknown index="83"/>
+      <Unknown index="84"/>
+      <Unknown index="85"/>
+      <Unknown index="86"/>
+      <Unknown index="87"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
+      <Unknown index="92"/>
+      <Unknown index="93"/>
+      <Unknown index="94"/>
+      <Unknown index="95"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

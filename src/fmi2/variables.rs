@@ -520,6 +520,7 @@ fn unit_definitions() -> Vec<xml::Unit> {
         u("rad", 0, 0, 0, 0, 1, None),
         u("rad/s", 0, 0, -1, 0, 1, None),
         u("deg", 0, 0, 0, 0, 1, Some(std::f64::consts::PI / 180.0)),
+        u("deg/s", 0, 0, -1, 0, 1, Some(std::f64::consts::PI / 180.0)),
     ]
 }
 
