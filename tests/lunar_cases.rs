@@ -14,7 +14,9 @@ use sixdof::sim::simulation::{DataDir, Simulation};
 use std::path::Path;
 
 fn table(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
+    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name);
     let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
     let mut lines = text.lines().filter(|l| !l.starts_with('#'));
     let header = lines.next().unwrap().split(',').map(String::from).collect();
@@ -25,7 +27,10 @@ fn table(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
 }
 
 fn col(header: &[String], name: &str) -> usize {
-    header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"))
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
 }
 
 fn data(name: &str) -> std::path::PathBuf {
@@ -119,7 +124,10 @@ fn moon_centred_sun_and_earth_match_jplephem_on_de440() {
         ws = ws.max((sun - (v(r, "sun_ssb") - v(r, "moon_ssb"))).norm());
         we = we.max((earth - (v(r, "earth_ssb") - v(r, "moon_ssb"))).norm());
     }
-    println!("DE440 Moon-centred Sun {ws:.2e} m, Earth {we:.2e} m vs jplephem ({} epochs)", rows.len());
+    println!(
+        "DE440 Moon-centred Sun {ws:.2e} m, Earth {we:.2e} m vs jplephem ({} epochs)",
+        rows.len()
+    );
     assert!(ws < 1e-3 && we < 1e-3, "{ws} {we}");
 }
 
@@ -170,11 +178,17 @@ fn apollo_products_of_inertia_couple_a_spin_about_x_as_eulers_equations_say() {
     println!("Apollo spin about X: dω/dt analytic {wdot:?}, simulated {growth:?}");
     // Both ω_y and ω_z grow negative from zero (signs of the aerospace convention).
     assert!(growth.y < 0.0 && growth.z < 0.0);
-    assert!((growth - wdot).norm() < 1e-3 * wdot.norm(), "{growth} vs {wdot}");
+    assert!(
+        (growth - wdot).norm() < 1e-3 * wdot.norm(),
+        "{growth} vs {wdot}"
+    );
 }
 
 fn run(sc: &Scenario) -> Vec<Outputs> {
-    Simulation::new(sc, &DataDir::default_for_cli()).unwrap().run(|_| {}).unwrap()
+    Simulation::new(sc, &DataDir::default_for_cli())
+        .unwrap()
+        .run(|_| {})
+        .unwrap()
 }
 
 fn max_pos_diff(a: &[Outputs], b: &[Outputs]) -> f64 {
@@ -206,7 +220,10 @@ fn rotational_drift(sc: &Scenario, rows: &[Outputs]) -> (f64, f64) {
     let (e0, h0) = inv(&rows[0]);
     rows.iter().fold((0.0, 0.0), |(de, dh), o| {
         let (e, h) = inv(o);
-        (de.max((e - e0).abs() / e0), dh.max((h - h0).norm() / h0.norm()))
+        (
+            de.max((e - e0).abs() / e0),
+            dh.max((h - h0).norm() / h0.norm()),
+        )
     })
 }
 
@@ -274,9 +291,14 @@ fn cc04_integration_error_energy_and_vo_attitude() {
     let (e0, h0) = orbit(&pm[0]);
     let (de, dh) = pm.iter().fold((0.0f64, 0.0f64), |(de, dh), o| {
         let (e, h) = orbit(o);
-        (de.max(((e - e0) / e0).abs()), dh.max((h - h0).norm() / h0.norm()))
+        (
+            de.max(((e - e0) / e0).abs()),
+            dh.max((h - h0).norm() / h0.norm()),
+        )
     });
-    println!("CC04 point mass: orbital energy {de:.2e}, angular momentum {dh:.2e} relative over 8 h");
+    println!(
+        "CC04 point mass: orbital energy {de:.2e}, angular momentum {dh:.2e} relative over 8 h"
+    );
     assert!(de < 1e-11 && dh < 1e-11, "{de} {dh}");
     // VO-held attitude against the orbit's own rate. The book's pitch rate is 0.03788°/s, the
     // orbit's h/r² ≈ 0.03792°/s. With the Apollo products of inertia the torque-free body does
@@ -287,7 +309,11 @@ fn cc04_integration_error_energy_and_vo_attitude() {
     // enters the pitch angle only at second order).
     let mut sc = case("CC04").unwrap();
     let j = sc.vehicle.inertia_kg_m2;
-    sc.vehicle.inertia_kg_m2 = [[j[0][0], 0.0, 0.0], [0.0, j[1][1], 0.0], [0.0, 0.0, j[2][2]]];
+    sc.vehicle.inertia_kg_m2 = [
+        [j[0][0], 0.0, 0.0],
+        [0.0, j[1][1], 0.0],
+        [0.0, 0.0, j[2][2]],
+    ];
     let principal = run(&sc);
     let omega_y = -sc.attitude.rate_wrt_inertial_body_deg_s[1].to_radians();
     let orbit_rate = |o: &Outputs| {

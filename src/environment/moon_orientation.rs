@@ -56,11 +56,7 @@ impl LibrationAngles {
         let (st, ct) = self.theta_rad.sin_cos();
         let (sp, cp) = self.psi_rad.sin_cos();
         let (fd, td, pd) = (self.phi_dot_rad_s, self.theta_dot_rad_s, self.psi_dot_rad_s);
-        Vec3::new(
-            fd * st * sp + td * cp,
-            fd * st * cp - td * sp,
-            fd * ct + pd,
-        )
+        Vec3::new(fd * st * sp + td * cp, fd * st * cp - td * sp, fd * ct + pd)
     }
 }
 
@@ -179,7 +175,8 @@ impl MoonOrientation {
         }
         let start_s = (start_jd - JD_J2000) * SECONDS_PER_DAY;
         let record_s = record_days * SECONDS_PER_DAY;
-        if (start_s / 43_200.0).fract() != 0.0 || (record_s / n_sub as f64 / 43_200.0).fract() != 0.0
+        if (start_s / 43_200.0).fract() != 0.0
+            || (record_s / n_sub as f64 / 43_200.0).fract() != 0.0
         {
             return Err(bad("record grid not on half days".into()));
         }

@@ -322,10 +322,12 @@ impl Instance {
         for (k, vr) in vrs.iter().enumerate() {
             let v = self.lookup(f, *vr, VarType::Real)?;
             out[k] = match v.access {
-                Access::Output(i) => (crate::sim::outputs::column(i).get)(&self.outputs().map_err(|e| Failure {
-                    message: format!("{f}: {} (vr {vr}): {}", v.name, e.message),
-                    ..e
-                })?),
+                Access::Output(i) => {
+                    (crate::sim::outputs::column(i).get)(&self.outputs().map_err(|e| Failure {
+                        message: format!("{f}: {} (vr {vr}): {}", v.name, e.message),
+                        ..e
+                    })?)
+                }
                 Access::Input(i) => self.inputs[i],
                 Access::Real { get, .. } => match self.params.overrides.get(vr) {
                     Some(Value::Real(x)) if !self.params_from_sim() => *x,

@@ -245,26 +245,110 @@ pub static COLUMNS: &[Column] = &[
 /// J2000 axes). The position, velocity and acceleration are the same quantities as the `ei*`
 /// columns: the state's own inertial frame, whichever the central body.
 pub static LUNAR_COLUMNS: &[Column] = &[
-    col!("elapsedTime_s", "s", "Simulation time since the scenario epoch", |o| o.time_s),
-    col!("j2000UtcTime_s", "s", "UTC seconds since J2000 (2000-01-01 12:00 UTC)", |o| o.t_utc_j2000_s),
-    col!("j2000TtTime_s", "s", "TT seconds since J2000", |o| o.t_tt_j2000_s),
-    col!("j2000TdbTime_s", "s", "TDB seconds since J2000 (periodic series from TT)", |o| o.t_tdb_j2000_s),
-    col!("miPosition_m_X", "m", "CoM position, central-body inertial (MI), X", |o| o.r_j2000_m[0]),
-    col!("miPosition_m_Y", "m", "CoM position, central-body inertial (MI), Y", |o| o.r_j2000_m[1]),
-    col!("miPosition_m_Z", "m", "CoM position, central-body inertial (MI), Z", |o| o.r_j2000_m[2]),
-    col!("miVelocity_m_s_X", "m/s", "CoM velocity, MI, X", |o| o.v_j2000_m_s[0]),
-    col!("miVelocity_m_s_Y", "m/s", "CoM velocity, MI, Y", |o| o.v_j2000_m_s[1]),
-    col!("miVelocity_m_s_Z", "m/s", "CoM velocity, MI, Z", |o| o.v_j2000_m_s[2]),
-    col!("miAccel_m_s2_X", "m/s2", "Total CoM acceleration, MI, X", |o| o.accel_j2000_m_s2[0]),
-    col!("miAccel_m_s2_Y", "m/s2", "Total CoM acceleration, MI, Y", |o| o.accel_j2000_m_s2[1]),
-    col!("miAccel_m_s2_Z", "m/s2", "Total CoM acceleration, MI, Z", |o| o.accel_j2000_m_s2[2]),
-    col!("quaternionWrtMi_W", "1", "Attitude quaternion MI to body (Hamilton), scalar, W >= 0", |o| o.q_inertial_to_body_w_nonneg[0]),
-    col!("quaternionWrtMi_X", "1", "Attitude quaternion MI to body, X", |o| o.q_inertial_to_body_w_nonneg[1]),
-    col!("quaternionWrtMi_Y", "1", "Attitude quaternion MI to body, Y", |o| o.q_inertial_to_body_w_nonneg[2]),
-    col!("quaternionWrtMi_Z", "1", "Attitude quaternion MI to body, Z", |o| o.q_inertial_to_body_w_nonneg[3]),
-    col!("bodyAngularRateWrtMi_deg_s_Roll", "deg/s", "Body rate wrt MI, body X", |o| o.w_body_deg_s[0]),
-    col!("bodyAngularRateWrtMi_deg_s_Pitch", "deg/s", "Body rate wrt MI, body Y", |o| o.w_body_deg_s[1]),
-    col!("bodyAngularRateWrtMi_deg_s_Yaw", "deg/s", "Body rate wrt MI, body Z", |o| o.w_body_deg_s[2]),
+    col!(
+        "elapsedTime_s",
+        "s",
+        "Simulation time since the scenario epoch",
+        |o| o.time_s
+    ),
+    col!(
+        "j2000UtcTime_s",
+        "s",
+        "UTC seconds since J2000 (2000-01-01 12:00 UTC)",
+        |o| o.t_utc_j2000_s
+    ),
+    col!("j2000TtTime_s", "s", "TT seconds since J2000", |o| o
+        .t_tt_j2000_s),
+    col!(
+        "j2000TdbTime_s",
+        "s",
+        "TDB seconds since J2000 (periodic series from TT)",
+        |o| o.t_tdb_j2000_s
+    ),
+    col!(
+        "miPosition_m_X",
+        "m",
+        "CoM position, central-body inertial (MI), X",
+        |o| o.r_j2000_m[0]
+    ),
+    col!(
+        "miPosition_m_Y",
+        "m",
+        "CoM position, central-body inertial (MI), Y",
+        |o| o.r_j2000_m[1]
+    ),
+    col!(
+        "miPosition_m_Z",
+        "m",
+        "CoM position, central-body inertial (MI), Z",
+        |o| o.r_j2000_m[2]
+    ),
+    col!("miVelocity_m_s_X", "m/s", "CoM velocity, MI, X", |o| o
+        .v_j2000_m_s[0]),
+    col!("miVelocity_m_s_Y", "m/s", "CoM velocity, MI, Y", |o| o
+        .v_j2000_m_s[1]),
+    col!("miVelocity_m_s_Z", "m/s", "CoM velocity, MI, Z", |o| o
+        .v_j2000_m_s[2]),
+    col!(
+        "miAccel_m_s2_X",
+        "m/s2",
+        "Total CoM acceleration, MI, X",
+        |o| o.accel_j2000_m_s2[0]
+    ),
+    col!(
+        "miAccel_m_s2_Y",
+        "m/s2",
+        "Total CoM acceleration, MI, Y",
+        |o| o.accel_j2000_m_s2[1]
+    ),
+    col!(
+        "miAccel_m_s2_Z",
+        "m/s2",
+        "Total CoM acceleration, MI, Z",
+        |o| o.accel_j2000_m_s2[2]
+    ),
+    col!(
+        "quaternionWrtMi_W",
+        "1",
+        "Attitude quaternion MI to body (Hamilton), scalar, W >= 0",
+        |o| o.q_inertial_to_body_w_nonneg[0]
+    ),
+    col!(
+        "quaternionWrtMi_X",
+        "1",
+        "Attitude quaternion MI to body, X",
+        |o| o.q_inertial_to_body_w_nonneg[1]
+    ),
+    col!(
+        "quaternionWrtMi_Y",
+        "1",
+        "Attitude quaternion MI to body, Y",
+        |o| o.q_inertial_to_body_w_nonneg[2]
+    ),
+    col!(
+        "quaternionWrtMi_Z",
+        "1",
+        "Attitude quaternion MI to body, Z",
+        |o| o.q_inertial_to_body_w_nonneg[3]
+    ),
+    col!(
+        "bodyAngularRateWrtMi_deg_s_Roll",
+        "deg/s",
+        "Body rate wrt MI, body X",
+        |o| o.w_body_deg_s[0]
+    ),
+    col!(
+        "bodyAngularRateWrtMi_deg_s_Pitch",
+        "deg/s",
+        "Body rate wrt MI, body Y",
+        |o| o.w_body_deg_s[1]
+    ),
+    col!(
+        "bodyAngularRateWrtMi_deg_s_Yaw",
+        "deg/s",
+        "Body rate wrt MI, body Z",
+        |o| o.w_body_deg_s[2]
+    ),
 ];
 
 /// The CSV columns of a run about `central`.

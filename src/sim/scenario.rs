@@ -776,7 +776,10 @@ impl Scenario {
                     "attitude.quaternion_inertial_to_body must be a unit quaternion, got {q:?} (norm {n})"
                 ));
             }
-            if !matches!(a.rate, InitialRate::InertialBody | InitialRate::InertialZero) {
+            if !matches!(
+                a.rate,
+                InitialRate::InertialBody | InitialRate::InertialZero
+            ) {
                 return Err(
                     "attitude.quaternion_inertial_to_body needs rate = \"inertial-body\" or \"inertial-zero\""
                         .into(),
@@ -810,7 +813,9 @@ impl Scenario {
                     return Err("the Moon has no atmosphere model: atmosphere.model must be \"none\" and drag off".into());
                 }
                 if self.earth.polar_motion {
-                    return Err("earth.polar_motion has no meaning with central_body = \"moon\"".into());
+                    return Err(
+                        "earth.polar_motion has no meaning with central_body = \"moon\"".into(),
+                    );
                 }
             }
         }

@@ -12,9 +12,7 @@ use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::environment::moon_orientation::MoonOrientation;
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
-use crate::frames::attitude::{
-    initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate,
-};
+use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
 use crate::frames::geodetic::fixed_to_geodetic;
 use crate::frames::time::TimeModel;

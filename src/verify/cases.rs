@@ -115,6 +115,17 @@ pub enum Ref {
     /// on position. The book's criteria apply here where no other reference compares the
     /// quantity.
     Adaptive(Option<Goal>),
+    /// The torque-free body's rotational kinetic energy and inertial angular momentum (any
+    /// gravity: no torque acts), with the goal on both relative drifts.
+    TorqueFree(Goal),
+    /// The case again with a point-mass central body: orbital energy and angular momentum.
+    PointMassOrbit,
+    /// A VO-initialised body's pitch against the orbit's own rate (principal axes).
+    VoAttitude(Goal),
+    /// The case again with the field truncated to this degree and order: the difference.
+    FieldDegree(usize),
+    /// The case again with the Moon's PA frame turned by 1e-6 rad: the difference.
+    FrameSensitivity,
 }
 
 /// One case of the table.
@@ -266,6 +277,22 @@ const DECOUPLING_RATE: Goal = goal(
     "A force through the centre of mass cannot torque: 9C's body rate must equal 9A's to rounding, about 100 ulp of 9A's 1e-4 rad/s.",
 );
 
+const LUNAR_INTEGRATION: Goal = goal(
+    1e-2,
+    "1 cm over the 7 days",
+    "The integration error of the 7-day NRHO cases held to 1 cm, far inside what the lunar frame's own uncertainty moves these orbits (1e-6 rad of PA frame: up to 2.9 cm on CC08); estimated against an independent Bulirsch–Stoer run at rel_tol 1e-14 at the case's measured RK4 step.",
+);
+const TORQUE_FREE: Goal = goal(
+    1e-12,
+    "rounding over 604 800 steps",
+    "A torque-free body conserves its rotational kinetic energy and inertial angular momentum exactly; 1e-12 relative is what rounding accumulates over the up to 604 800 RK4 steps of a lunar case (at the cases' steps the truncation error is far below it).",
+);
+const VO_RATE: Goal = goal(
+    1e-2,
+    "1 % of the pitch lag",
+    "The body's pitch relative to VO must follow the integral of the difference between the orbit's own rate h/r² and the body's rate to 1 % of that lag (0.44° over 8 h on CC04); what remains is the slow precession of the orbit plane under the 8×8 field, second order in pitch.",
+);
+
 // The references of the cases that have more than the adaptive run.
 const ADAPTIVE: Ref = Ref::Adaptive(None);
 const ORBIT_CONSERVED: Ref = Ref::Conservation { rotational: false };
@@ -368,6 +395,55 @@ pub static CASES: &[Case] = &[
     case("10D", BOOK_8_9_10, &[Ref::Rows(ROWS_10D), ADAPTIVE]),
     case("FULL", NONE, &[ADAPTIVE]),
     case("closed-loop", NONE, &[ADAPTIVE]),
+    // The NESC lunar cases (Moon-centred): no reference rows are available.
+    case(
+        "CC03",
+        NONE,
+        &[
+            ADAPTIVE,
+            Ref::TorqueFree(TORQUE_FREE),
+            Ref::FieldDegree(8),
+            Ref::FrameSensitivity,
+        ],
+    ),
+    case(
+        "CC04",
+        NONE,
+        &[
+            ADAPTIVE,
+            Ref::TorqueFree(TORQUE_FREE),
+            Ref::PointMassOrbit,
+            Ref::VoAttitude(VO_RATE),
+            Ref::FrameSensitivity,
+        ],
+    ),
+    case(
+        "CC05A",
+        NONE,
+        &[
+            ADAPTIVE,
+            Ref::TorqueFree(TORQUE_FREE),
+            Ref::FrameSensitivity,
+        ],
+    ),
+    case(
+        "CC08",
+        NONE,
+        &[
+            Ref::Adaptive(Some(LUNAR_INTEGRATION)),
+            Ref::TorqueFree(TORQUE_FREE),
+            Ref::FrameSensitivity,
+        ],
+    ),
+    case(
+        "CC08A",
+        NONE,
+        &[
+            Ref::Adaptive(Some(LUNAR_INTEGRATION)),
+            Ref::TorqueFree(TORQUE_FREE),
+            Ref::FrameSensitivity,
+        ],
+    ),
 ];
 
 /// The table's entry of a case.
@@ -456,13 +532,21 @@ mod tests {
                     Ref::Sibling {
                         quaternion, rate, ..
                     } => goals.extend([Some(*quaternion), Some(*rate)]),
-                    Ref::Constants | Ref::Conservation { .. } => {}
+                    Ref::TorqueFree(g) | Ref::VoAttitude(g) => goals.push(Some(*g)),
+                    Ref::Constants
+                    | Ref::Conservation { .. }
+                    | Ref::PointMassOrbit
+                    | Ref::FieldDegree(_)
+                    | Ref::FrameSensitivity => {}
                 }
             }
         }
         let goals: Vec<Goal> = goals.into_iter().flatten().collect();
         // Goals of every place a goal can sit are collected.
         for g in [
+            LUNAR_INTEGRATION,
+            TORQUE_FREE,
+            VO_RATE,
             KEPLER_RK4,
             INTEGRATION_4,
             GAST,

@@ -79,9 +79,13 @@ fn compare(
     let all = differences(ours, bs_rows);
     let of = |q: Quantity| &all.iter().find(|(k, _)| *k == q).expect("every quantity").1;
     let worst = |q: Quantity| max_norm(&of(q).1);
-    let note = Some(format!(
-        "RK4 32 Hz vs {against}: integration-error estimate"
-    ));
+    let h = cx.sc.integrator.step_s;
+    let rk4 = if h == 0.03125 {
+        "RK4 32 Hz".to_string()
+    } else {
+        format!("RK4 h = {h} s")
+    };
+    let note = Some(format!("{rk4} vs {against}: integration-error estimate"));
     if of(Quantity::Position).0.len() != ours.len() {
         out.failed(format!(
             "adaptive run has {} rows, the run {}",

@@ -17,7 +17,11 @@ struct Drifts {
 }
 
 fn drifts(cx: &Ctx) -> Drifts {
-    let mu = cx.sc.earth.mu_m3_s2;
+    // The central body's μ.
+    let mu = match cx.sc.central_body {
+        crate::sim::scenario::CentralBody::Earth => cx.sc.earth.mu_m3_s2,
+        crate::sim::scenario::CentralBody::Moon => cx.sc.moon.mu_m3_s2,
+    };
     let orbit = |o: &Outputs| {
         let r = Vec3::from(o.r_j2000_m);
         let v = Vec3::from(o.v_j2000_m_s);

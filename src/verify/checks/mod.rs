@@ -7,6 +7,7 @@ pub mod conservation;
 pub mod constants;
 pub mod kepler;
 pub mod libration;
+pub mod lunar;
 pub mod rnp;
 pub mod rows;
 pub mod sibling;
@@ -134,6 +135,11 @@ pub fn run_all(cx: &Ctx, out: &mut Findings) {
             } => sibling::check(cx, case, note, (*quaternion, *rate), out),
             Ref::Conservation { rotational } => conservation::check(cx, *rotational, out),
             Ref::Adaptive(goal) => adaptive::check(cx, *goal, out),
+            Ref::TorqueFree(goal) => lunar::torque_free(cx, *goal, out),
+            Ref::PointMassOrbit => lunar::point_mass_orbit(cx, out),
+            Ref::VoAttitude(goal) => lunar::vo_attitude(cx, *goal, out),
+            Ref::FieldDegree(degree) => lunar::field_degree(cx, *degree, out),
+            Ref::FrameSensitivity => lunar::frame_sensitivity(cx, out),
         }
     }
 }
