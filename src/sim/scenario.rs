@@ -975,6 +975,47 @@ mod tests {
     }
 
     #[test]
+    fn lunar_cases_round_trip_and_bad_lunar_input_is_named() {
+        for id in ["CC03", "CC08"] {
+            let sc = case(id).unwrap();
+            assert_eq!(sc.central_body, CentralBody::Moon);
+            let back = Scenario::from_toml(&sc.to_toml(), "rt").unwrap();
+            assert_eq!(sc, back, "{id}");
+        }
+        // The Apollo tensor from the aerospace products.
+        let sc = case("CC08").unwrap();
+        assert_eq!(sc.vehicle.inertia_kg_m2[0], [36502.7, 27.1, -233.2]);
+        assert_eq!(sc.vehicle.inertia_kg_m2[1], [27.1, 38372.4, -1152.4]);
+        let err = |f: &dyn Fn(&mut Scenario)| {
+            let mut sc = case("CC08").unwrap();
+            f(&mut sc);
+            sc.validate().unwrap_err().to_string()
+        };
+        assert!(err(&|s| s.third_body.moon = true).contains("third_body.moon"));
+        assert!(err(&|s| s.atmosphere.model = AtmosphereModelKind::Met).contains("no atmosphere"));
+        assert!(err(&|s| s.attitude.quaternion_inertial_to_body = Some([1.0, 1.0, 0.0, 0.0]))
+            .contains("unit quaternion"));
+        assert!(err(&|s| s.attitude.rate = InitialRate::Lvlh).contains("inertial-body"));
+        assert!(err(&|s| s.orbit.position_j2000_m = [1.0e6, 0.0, 0.0]).contains("inside the Moon"));
+        let mut earth = case("2").unwrap();
+        earth.third_body.earth = true;
+        assert!(earth.validate().unwrap_err().to_string().contains("third_body.earth"));
+        let text = case_text("CC04").replace("products_convention = \"aerospace\"\n", "");
+        let e = Scenario::from_toml(&text, "t").unwrap_err().to_string();
+        assert!(e.contains("products_convention"), "{e}");
+        let text = case_text("CC04").replace(
+            "moments_kg_m2",
+            "inertia_kg_m2 = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]\nmoments_kg_m2",
+        );
+        let e = Scenario::from_toml(&text, "t").unwrap_err().to_string();
+        assert!(e.contains("either inertia_kg_m2 or moments_kg_m2"), "{e}");
+    }
+
+    fn case_text(id: &str) -> &'static str {
+        CASES.iter().find(|(n, _)| *n == id).unwrap().1
+    }
+
+    #[test]
     fn round_trip_toml() {
         let sc = case("9D").unwrap();
         let back = Scenario::from_toml(&sc.to_toml(), "rt").unwrap();
