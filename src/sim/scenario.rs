@@ -993,13 +993,19 @@ mod tests {
         };
         assert!(err(&|s| s.third_body.moon = true).contains("third_body.moon"));
         assert!(err(&|s| s.atmosphere.model = AtmosphereModelKind::Met).contains("no atmosphere"));
-        assert!(err(&|s| s.attitude.quaternion_inertial_to_body = Some([1.0, 1.0, 0.0, 0.0]))
-            .contains("unit quaternion"));
+        assert!(
+            err(&|s| s.attitude.quaternion_inertial_to_body = Some([1.0, 1.0, 0.0, 0.0]))
+                .contains("unit quaternion")
+        );
         assert!(err(&|s| s.attitude.rate = InitialRate::Lvlh).contains("inertial-body"));
         assert!(err(&|s| s.orbit.position_j2000_m = [1.0e6, 0.0, 0.0]).contains("inside the Moon"));
         let mut earth = case("2").unwrap();
         earth.third_body.earth = true;
-        assert!(earth.validate().unwrap_err().to_string().contains("third_body.earth"));
+        assert!(earth
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("third_body.earth"));
         let text = case_text("CC04").replace("products_convention = \"aerospace\"\n", "");
         let e = Scenario::from_toml(&text, "t").unwrap_err().to_string();
         assert!(e.contains("products_convention"), "{e}");
