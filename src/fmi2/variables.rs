@@ -3,8 +3,9 @@
 //! `modelDescription.xml`.
 //!
 //! * Outputs are the columns of [`crate::sim::outputs::COLUMNS`] (all but `time`, which FMI has
-//!   natively), with the same names, units and descriptions; value reference
-//!   `OUTPUT_VR_BASE + column index`.
+//!   natively) followed by the lunar ones ([`crate::sim::outputs::LUNAR_COLUMNS`]), with the
+//!   same names, units and descriptions; value reference `OUTPUT_VR_BASE + column index` in
+//!   [`crate::sim::outputs::all_columns`].
 //! * Inputs are the external loads of [`crate::sim::simulation::ExternalInputs`] (body force, body
 //!   torque, J2000 force; through the CoM, held constant over each `fmi2DoStep`).
 //! * Parameters select the scenario (`case` or `scenarioFile`) and override its main values
@@ -18,7 +19,7 @@
 //! Regenerate the checked-in `modelDescription/modelDescription.xml` with
 //! `cargo run --release -p fmu-build` (or `cargo run -p fmu-build -- --model-description-only`).
 
-use crate::sim::outputs::COLUMNS;
+use crate::sim::outputs::all_columns;
 use crate::sim::scenario::{self, GravityModelKind, Scenario};
 use fmi2_export::xml;
 use std::collections::BTreeMap;
@@ -92,7 +93,7 @@ pub enum Value {
 /// How a variable reads and writes its value.
 #[derive(Clone, Copy)]
 pub enum Access {
-    /// Output column `COLUMNS[i]`.
+    /// Output column `all_columns()[i]`.
     Output(usize),
     /// External input k: 0..3 body force, 3..6 body torque, 6..9 J2000 force.
     Input(usize),
@@ -451,7 +452,9 @@ fn build_table() -> Vec<Variable> {
             access: Access::Input(k),
         });
     }
-    for (i, c) in COLUMNS.iter().enumerate() {
+    // The Earth columns, then the lunar ones (value references after the Earth ones, so the
+    // Earth outputs keep theirs).
+    for (i, c) in all_columns().enumerate() {
         if c.name == "time" {
             continue;
         }
@@ -547,6 +550,7 @@ fn unit_definitions() -> Vec<xml::Unit> {
         u("rad", 0, 0, 0, 0, 1, None),
         u("rad/s", 0, 0, -1, 0, 1, None),
         u("deg", 0, 0, 0, 0, 1, Some(std::f64::consts::PI / 180.0)),
+        u("deg/s", 0, 0, -1, 0, 1, Some(std::f64::consts::PI / 180.0)),
     ]
 }
 
@@ -650,7 +654,10 @@ mod tests {
             .filter(|v| v.causality == Causality::Output)
             .map(|v| v.name)
             .collect();
-        let cols: Vec<&str> = COLUMNS.iter().skip(1).map(|c| c.name).collect();
+        let cols: Vec<&str> = crate::sim::outputs::all_columns()
+            .skip(1)
+            .map(|c| c.name)
+            .collect();
         assert_eq!(outs, cols);
     }
 

@@ -429,6 +429,18 @@ impl Kernels {
         Ok((sp * KM_TO_M, mp * KM_TO_M))
     }
 
+    /// Moon-centred Sun and Earth positions (m), the Moon-centred simulation's per-step call:
+    /// each relative vector from the segment chain of [`Self::state_km`], so the large
+    /// barycentric terms cancel before the lunar ones are added.
+    pub fn selenocentric_sun_earth_positions_j2000(
+        &self,
+        tdb_j2000_s: f64,
+    ) -> Result<(Vec3, Vec3), SpiceError> {
+        let (sun, _) = self.state_km::<false>(SUN, MOON, tdb_j2000_s)?;
+        let (earth, _) = self.state_km::<false>(EARTH, MOON, tdb_j2000_s)?;
+        Ok((sun * KM_TO_M, earth * KM_TO_M))
+    }
+
     /// Geocentric Sun and Moon (km, km/s; velocities zero unless `VEL`).
     ///
     /// With the DE layout (Sun and EMB about the barycentre, Earth and Moon about the EMB)
