@@ -84,7 +84,7 @@ struct VerifyArgs {
     /// Verify one case only.
     #[arg(long)]
     case: Option<String>,
-    /// Output folder for the report (report.html).
+    /// Output folder for the report (report.html, junit.xml, summary.json).
     #[arg(long, default_value = "target/verify")]
     out: PathBuf,
     /// The packaged FMU to run the cases through. Default: target/fmu/SixDof.fmu, built with
@@ -332,7 +332,12 @@ fn verify(args: VerifyArgs, data: &DataDir) -> Result<()> {
     );
     let report = verify::report::write_report(&results, &header, &args.out)
         .with_context(|| format!("cannot write the report in {}", args.out.display()))?;
+    let junit = verify::junit::write(&results, &args.out)
+        .with_context(|| format!("cannot write junit.xml in {}", args.out.display()))?;
+    let json = verify::json::write(&results, &header, &args.out)
+        .with_context(|| format!("cannot write summary.json in {}", args.out.display()))?;
     println!("report: {} ({secs:.1} s)", report.display());
+    println!("junit: {}; summary: {}", junit.display(), json.display());
     if !summary.ok() {
         bail!(
             "{} check(s) failed, {} case(s) not run (known reference-data discrepancies excluded)",

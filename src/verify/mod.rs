@@ -17,11 +17,14 @@ pub mod cases;
 pub mod checks;
 pub mod compare;
 pub mod fmu;
+pub mod json;
+pub mod junit;
 pub mod libration;
 pub mod plots;
 mod quantity;
 pub mod report;
 mod runner;
+pub mod scorecard;
 mod table;
 
 pub use cases::{Goal, GGM05C};

@@ -1,8 +1,12 @@
 //! The self-contained HTML report of a verification (`target/verify/report.html`): the
-//! summary table, then per case its checks and, for every plotted quantity, the absolute time
-//! history and the difference against the case's reference (inline SVG, no external files).
+//! scorecard (one row per case and the margin picture, [`super::scorecard`]), the counts, then
+//! per case its checks (information rows folded), for every plotted quantity the absolute time
+//! history and the difference against the case's reference, and for the MET cases the
+//! atmosphere along the run (inline SVG, no external files).
 
-use super::{plots, CaseResult, Check, Goal, Outcome, Quantity, Summary};
+use super::{plots, scorecard, CaseResult, Check, Goal, Quantity, Summary};
+use crate::sim::outputs::Outputs;
+use crate::sim::scenario::{self, AtmosphereModelKind};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -22,11 +26,16 @@ const STYLE: &str = r#"
 body { font-family: sans-serif; margin: 1.5em; color: #222; }
 table { border-collapse: collapse; font-size: 13px; margin: 0.5em 0 1em 0; }
 th, td { border: 1px solid #ccc; padding: 2px 6px; text-align: left; }
-td.num { text-align: right; font-family: monospace; }
+td.num { text-align: right; font-family: monospace; white-space: nowrap; }
 tr.pass td.res { background: #d8f0d8; }
 tr.info td.res { background: #eee; }
 tr.fail td.res { background: #f5c6c6; font-weight: bold; }
 tr.known td.res { background: #f8e0b0; font-weight: bold; }
+table.scorecard td { vertical-align: top; }
+figure.margins { margin: 0.5em 0 1em 0; border: 1px solid #ddd; display: inline-block; }
+figure.margins figcaption { font-size: 12px; padding: 2px 6px; background: #f6f6f6; }
+figure.margins a:hover rect { fill: #eef3ff; }
+details > summary { cursor: pointer; font-size: 13px; color: #333; margin: 0.3em 0; }
 .plots { display: flex; flex-wrap: wrap; gap: 6px; }
 figure.plot { margin: 0; border: 1px solid #ddd; }
 figure.plot figcaption { font-size: 12px; padding: 2px 6px; background: #f6f6f6; }
@@ -34,15 +43,11 @@ section.case { border-top: 2px solid #888; margin-top: 2em; }
 p.note { font-size: 13px; color: #444; }
 "#;
 
-fn check_rows(out: &mut String, r: &CaseResult, with_case: bool) {
-    for c in &r.checks {
+/// The table rows of the case's checks that `keep` selects.
+fn check_rows(out: &mut String, r: &CaseResult, with_case: bool, keep: &dyn Fn(&Check) -> bool) {
+    for c in r.checks.iter().filter(|c| keep(c)) {
         let o = c.outcome();
-        let class = match o {
-            Outcome::Pass => "pass",
-            Outcome::Fail => "fail",
-            Outcome::KnownFail => "known",
-            Outcome::Info => "info",
-        };
+        let class = scorecard::css_class(o.label());
         let mut note = c.note.clone().unwrap_or_default();
         if let Some(k) = c.known_issue {
             if !note.is_empty() {
@@ -113,23 +118,42 @@ fn table_head(with_case: bool) -> String {
     )
 }
 
+/// Whether a check has a criterion or goal (the others are information rows).
+fn limited(c: &Check) -> bool {
+    scorecard::worst_margin(c).is_some()
+}
+
 /// The report as an HTML string. `header` is a line about the run (runner, time).
+///
+/// The body carries `data-plots`, the number of plots (SVG figures) the report holds; a short
+/// inline script counts those the browser actually lays out into `data-rendered-plots`, which
+/// the browser test compares.
 pub fn render(results: &[CaseResult], header: &str) -> String {
-    let mut h = String::with_capacity(1 << 20);
+    let mut body = String::with_capacity(1 << 20);
+    scorecard::render(&mut body, results);
+    summary(&mut body, results);
+    for r in results {
+        case_section(&mut body, r);
+    }
+    let plots = body.matches("<figure class=\"plot\"").count()
+        - body.matches("data-kind=\"none\"").count()
+        + body.matches("<figure class=\"margins\"").count();
+    let mut h = String::with_capacity(body.len() + 4096);
     let _ = write!(
         h,
-        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>sixdof verification</title><style>{STYLE}</style></head><body>\n<h1>sixdof verification: NESC orbital check cases</h1>\n<p class=\"note\">{}</p>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>sixdof verification</title><link rel=\"icon\" href=\"data:,\"><style>{STYLE}</style></head><body data-plots=\"{plots}\">\n<h1>sixdof verification: NESC orbital check cases</h1>\n<p class=\"note\">{}</p>\n",
         esc(header)
     );
-    summary(&mut h, results);
-    for r in results {
-        case_section(&mut h, r);
-    }
+    h += &body;
+    h += RENDER_COUNT;
     h += "</body></html>\n";
     h
 }
 
-/// The summary: counts, how to read the table, every check of every case.
+/// Counts the plots the browser lays out (non-empty boxes) into `data-rendered-plots`.
+const RENDER_COUNT: &str = "<script>(function () { var n = 0; document.querySelectorAll('figure.plot svg, figure.margins svg').forEach(function (s) { var b = s.getBoundingClientRect(); if (b.width > 0 && b.height > 0) { n++; } }); document.body.setAttribute('data-rendered-plots', String(n)); })();</script>\n";
+
+/// The counts, how to read the tables, and every check of every case (folded).
 fn summary(h: &mut String, results: &[CaseResult]) {
     let sm = Summary::of(results);
     let _ = writeln!(h, "<h2 id=\"summary\">Summary</h2>");
@@ -143,7 +167,12 @@ fn summary(h: &mut String, results: &[CaseResult]) {
         sm.not_run,
         if sm.ok() { 0 } else { 1 }
     );
-    *h += "<p class=\"note\">Criterion: the originating comparison process's per-point criterion (scenario book). Goal: the project's goal and a short label of what its number is grounded on (the full rationale on hover and under each case). FAIL* marks a known, documented discrepancy of the reference data (the harmonics reference rows were produced with GGM05C, not the GEM-T1 the book names and the project ships; see the README, \"What we learned\"): shown and not relaxed, but not counted in the exit status. Differences are ours − reference.</p>\n";
+    *h += "<p class=\"note\">Criterion: the originating comparison process's per-point criterion (scenario book). Goal: the project's goal and a short label of what its number is grounded on (the full rationale on hover and under each case). FAIL* marks a known, documented discrepancy of the reference data (the harmonics reference rows were produced with GGM05C, not the GEM-T1 the book names and the project ships; see the README, \"What we learned\"): shown and not relaxed, but not counted in the exit status. Differences are ours − reference. Machine-readable: junit.xml (one test case per check) and summary.json beside this file.</p>\n";
+    let n: usize = results.iter().map(|r| r.checks.len()).sum();
+    let _ = writeln!(
+        h,
+        "<details class=\"all-checks\"><summary>Every check of every case ({n} rows)</summary>"
+    );
     *h += &table_head(true);
     for r in results {
         if let Some(why) = &r.not_run {
@@ -154,16 +183,17 @@ fn summary(h: &mut String, results: &[CaseResult]) {
                 esc(why)
             );
         }
-        check_rows(h, r, true);
+        check_rows(h, r, true, &|_| true);
     }
-    *h += "</table>\n";
+    *h += "</table></details>\n";
 }
 
-/// One case: notes, constants, checks with their goals' grounds, and the plots.
+/// One case: notes, constants, checks with their goals' grounds (information rows folded),
+/// and the plots.
 fn case_section(h: &mut String, r: &CaseResult) {
     let _ = writeln!(
         h,
-        "<section class=\"case\" id=\"case-{0}\"><h2>Case {0}</h2><p>{1} <span class=\"note\">({2:.1} s)</span></p>",
+        "<section class=\"case\" id=\"case-{0}\"><h2>Case {0}</h2><p>{1} <span class=\"note\">({2:.1} s; <a href=\"#scorecard\">scorecard</a>)</span></p>",
         esc(&r.case),
         esc(&r.description),
         r.seconds
@@ -187,17 +217,30 @@ fn case_section(h: &mut String, r: &CaseResult) {
         }
         *h += "</table>\n";
     }
-    if !r.checks.is_empty() {
+    let checked = r.checks.iter().filter(|c| limited(c)).count();
+    if checked > 0 {
         *h += &table_head(false);
-        check_rows(h, r, false);
+        check_rows(h, r, false, &limited);
         *h += "</table>\n";
         goal_list(h, r);
+    }
+    let info = r.checks.len() - checked;
+    if info > 0 {
+        let _ = writeln!(
+            h,
+            "<details class=\"info\"><summary>{info} information row(s): no criterion or goal</summary>"
+        );
+        *h += &table_head(false);
+        check_rows(h, r, false, &|c| !limited(c));
+        *h += "</table></details>\n";
     }
     if r.rows.is_empty() {
         *h += "</section>\n";
         return;
     }
     plot_figures(h, r);
+    atmosphere_figures(h, r);
+    *h += "</section>\n";
 }
 
 /// For every quantity, the absolute time history and the difference against the case's reference.
@@ -248,15 +291,59 @@ fn plot_figures(h: &mut String, r: &CaseResult) {
             }
         }
     }
-    *h += "</div></section>\n";
+    *h += "</div>\n";
+}
+
+/// An atmosphere history: id, title, unit, and its value in a row.
+type AtmosphereSeries = (
+    &'static str,
+    &'static str,
+    &'static str,
+    fn(&Outputs) -> f64,
+);
+
+/// The atmosphere along the run of a MET case (density, temperature, geodetic altitude), as
+/// the NESC report's atmospheric property plots show them.
+fn atmosphere_figures(h: &mut String, r: &CaseResult) {
+    let met =
+        scenario::case(&r.case).is_ok_and(|sc| sc.atmosphere.model == AtmosphereModelKind::Met);
+    if !met {
+        return;
+    }
+    let t: Vec<f64> = r.rows.iter().map(|o| o.time_s).collect();
+    let _ = writeln!(
+        h,
+        "<h3>Atmosphere along the run</h3><p class=\"note\">MET density and temperature at the centre of mass, and its geodetic altitude (WGS-84), at every output row. The reference rows carry no atmosphere columns; the drag acceleration check above compares the density through the drag it makes.</p><div class=\"plots\">"
+    );
+    let series: [AtmosphereSeries; 3] = [
+        ("density", "density", "kg/m³", |o| o.density_kg_m3),
+        ("temperature", "temperature", "K", |o| o.temperature_k),
+        ("altitude", "geodetic altitude", "m", |o| o.altitude_m),
+    ];
+    for (id, title, unit, get) in series {
+        let y: Vec<f64> = r.rows.iter().map(get).collect();
+        let svg = plots::plot_scalar(&format!("{} {title}", r.case), unit, (&t, &y), None);
+        let _ = writeln!(
+            h,
+            "<figure class=\"plot\" data-case=\"{}\" data-quantity=\"{id}\" data-kind=\"atmosphere\">{svg}<figcaption>{title} ({unit})</figcaption></figure>",
+            esc(&r.case)
+        );
+    }
+    *h += "</div>\n";
 }
 
 /// Writes `dir/report.html`; returns its path.
 pub fn write_report(results: &[CaseResult], header: &str, dir: &Path) -> std::io::Result<PathBuf> {
+    write_atomically(dir, "report.html", &render(results, header))
+}
+
+/// Writes `dir/name` through a temporary file and a rename (a reader never sees half a
+/// file); returns its path.
+pub(super) fn write_atomically(dir: &Path, name: &str, text: &str) -> std::io::Result<PathBuf> {
     std::fs::create_dir_all(dir)?;
-    let path = dir.join("report.html");
-    let tmp = dir.join(format!("report.html.tmp{}", std::process::id()));
-    std::fs::write(&tmp, render(results, header))?;
+    let path = dir.join(name);
+    let tmp = dir.join(format!("{name}.tmp{}", std::process::id()));
+    std::fs::write(&tmp, text)?;
     std::fs::rename(&tmp, &path)?;
     Ok(path)
 }
@@ -315,7 +402,23 @@ mod tests {
                 }
             }
         }
-        assert_eq!(html.matches("<svg").count(), 2 * 6 * 2);
+        // Two plots per quantity and case (neither flies the MET atmosphere), and the
+        // scorecard's margin picture; the body says how many.
+        assert_eq!(html.matches("<svg").count(), 2 * 6 * 2 + 1);
+        assert!(html.contains("<body data-plots=\"25\">"));
+        assert_eq!(html.matches("data-kind=\"atmosphere\"").count(), 0);
+        // The page opens on the scorecard, a row per case linking to its section.
+        let at = |s: &str| html.find(s).unwrap_or_else(|| panic!("{s}"));
+        assert!(at("<h2 id=\"scorecard\">") < at("<h2 id=\"summary\">"));
+        for id in ["2", "9D"] {
+            assert!(html.contains(&format!("<td><a href=\"#case-{id}\">{id}</a></td>")));
+        }
+        // Information rows are folded under each case (case 2 has its conservation drifts).
+        let info = results[0].checks.iter().filter(|c| !limited(c)).count();
+        assert!(info > 0);
+        assert!(html.contains(&format!(
+            "<details class=\"info\"><summary>{info} information row(s)"
+        )));
         assert!(html.contains("J2000 position vs Kepler"));
         assert!(html.contains("J2000 position vs reference rows"));
         // Goals print value and label; their full rationale is on hover and under the case.
