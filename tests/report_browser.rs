@@ -121,6 +121,30 @@ fn the_report_renders_in_chromium_with_every_plot_and_no_console_message() {
         String::from_utf8_lossy(&out.stdout),
         String::from_utf8_lossy(&out.stderr)
     );
+    // Beside the report: the JSON summary and the JUnit XML, one testcase per check.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(json["exit_ok"], true);
+    assert_eq!(json["cases"][0]["case"], "6B");
+    assert_eq!(json["cases"][0]["verdict"], "pass");
+    let checks = json["cases"][0]["checks"].as_array().unwrap().len();
+    assert!(checks > 3, "{json}");
+    let xml = std::fs::read_to_string(dir.join("junit.xml")).unwrap();
+    let mut rd = quick_xml::Reader::from_str(&xml);
+    rd.config_mut().check_end_names = true;
+    let mut testcases = 0;
+    loop {
+        match rd.read_event() {
+            Ok(quick_xml::events::Event::Eof) => break,
+            Ok(quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e)) => {
+                testcases += usize::from(e.name().as_ref() == b"testcase");
+            }
+            Ok(_) => {}
+            Err(e) => panic!("junit.xml is not well-formed: {e}"),
+        }
+    }
+    assert_eq!(testcases, checks, "one testcase per check");
+
     let page = dir.join("report.html");
     let html = std::fs::read_to_string(&page).unwrap();
     // What the report holds: 6 absolute histories, a difference per compared quantity, the

@@ -255,7 +255,8 @@ fn plot_range(curves: &[Curve]) -> (f64, f64, f64, f64) {
         t1 = t0 + 1.0;
     }
     if y1 - y0 <= 1e-300 + 1e-12 * y0.abs().max(y1.abs()) {
-        let pad = if y0 == 0.0 { 1e-12 } else { y0.abs() * 1e-9 };
+        // An identically zero curve spans ±1 of the unit (it reads as zero, not as pico-units).
+        let pad = if y0 == 0.0 { 1.0 } else { y0.abs() * 1e-9 };
         y0 -= pad;
         y1 += pad;
     } else {
@@ -351,6 +352,10 @@ mod tests {
         // Degenerate data still plots.
         let s = plot_components("zero", "m", ["X", "Y", "Z"], &t[..2], &[[0.0; 3]; 2]);
         assert!(s.contains("<svg") && !s.contains("plot failed"));
+        assert!(
+            !s.contains("pm"),
+            "a zero curve is labelled in the base unit"
+        );
         let s = plot_components("nan", "m", ["X", "Y", "Z"], &t[..2], &[[f64::NAN; 3]; 2]);
         assert!(s.contains("6 non-finite values not drawn"), "{s}");
     }

@@ -12,9 +12,21 @@ use std::fmt::Write as _;
 /// such limit; NaN for a check that could not be made).
 pub fn margins(c: &Check) -> (Option<f64>, Option<f64>) {
     (
-        c.criterion.map(|l| c.max_error / l),
-        c.goal.map(|g| c.max_error / g.value),
+        c.criterion.map(|l| ratio(c.max_error, l)),
+        c.goal.map(|g| ratio(c.max_error, g.value)),
     )
+}
+
+/// `err / limit`; against a zero limit (exact equality, case 1's constants) 0 when met and
+/// infinite when not.
+fn ratio(err: f64, limit: f64) -> f64 {
+    if limit > 0.0 || err.is_nan() {
+        err / limit
+    } else if err <= limit {
+        0.0
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// The larger of a check's margins: None for an information row, NaN for a check without a
@@ -136,6 +148,7 @@ fn fmt_margin(m: Option<f64>) -> String {
     match m {
         None => "–".into(),
         Some(m) if m.is_nan() => "no value".into(),
+        Some(m) if m.is_infinite() => "∞".into(),
         Some(m) => format!("{m:.1e}"),
     }
 }
@@ -390,6 +403,11 @@ mod tests {
         let r4 = result("x", vec![check("x", "nan", f64::NAN, Some(1.0), None)]);
         assert_eq!(verdict(&r4), "FAIL");
         assert!(worst_margin(&r4.checks[0]).unwrap().is_nan());
+        // An exact criterion (zero) met is a zero margin, not 0/0.
+        let exact = check("1", "Earth μ", 0.0, Some(0.0), None);
+        assert_eq!(margins(&exact), (Some(0.0), None));
+        let off = check("1", "Earth μ", 1.0, Some(0.0), None);
+        assert_eq!(margins(&off), (Some(f64::INFINITY), None));
         let r5 = result("x", vec![check("x", "drift", 1.0, None, None)]);
         assert!(worst_check(&r5).is_none());
         assert_eq!(verdict(&r5), "info");
