@@ -311,9 +311,22 @@ fn atmosphere_figures(h: &mut String, r: &CaseResult) {
         return;
     }
     let t: Vec<f64> = r.rows.iter().map(|o| o.time_s).collect();
+    let mut note = String::from(
+        "MET density and temperature at the centre of mass, and its geodetic altitude (WGS-84), at every output row. ",
+    );
+    note += if super::cases::case_entry(&r.case).is_some_and(|c| c.rows().is_some()) {
+        "The case's reference rows carry no density, temperature or altitude columns, so only the run is drawn"
+    } else {
+        "The case has no reference rows; only the run is drawn"
+    };
+    if r.checks.iter().any(|c| c.quantity.starts_with("drag")) {
+        note +=
+            "; the drag acceleration check above compares the density through the drag it makes";
+    }
     let _ = writeln!(
         h,
-        "<h3>Atmosphere along the run</h3><p class=\"note\">MET density and temperature at the centre of mass, and its geodetic altitude (WGS-84), at every output row. The reference rows carry no atmosphere columns; the drag acceleration check above compares the density through the drag it makes.</p><div class=\"plots\">"
+        "<h3>Atmosphere along the run</h3><p class=\"note\">{}.</p><div class=\"plots\">",
+        esc(&note)
     );
     let series: [AtmosphereSeries; 3] = [
         ("density", "density", "kg/m³", |o| o.density_kg_m3),
@@ -434,5 +447,56 @@ mod tests {
         );
         assert!(!html.contains("src=\"http"), "self-contained");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+    /// A MET case shows the atmosphere along the run: density, temperature and geodetic
+    /// altitude, with the run's values (a case without the atmosphere shows none).
+    #[test]
+    fn met_cases_plot_the_atmosphere_along_the_run() {
+        let opts = VerifyOptions {
+            runner: Runner::Library,
+            data: DataDir::default_for_cli(),
+            max_duration_s: Some(600.0),
+        };
+        let results = verify_all(&["5A".to_string()], &opts, 1, &|_, _| {});
+        let r = &results[0];
+        assert!(r.not_run.is_none(), "{:?}", r.not_run);
+        // The rows hold the MET values: a density of a few 1e-12 kg/m³ near 400 km.
+        let rho = r.rows[0].density_kg_m3;
+        assert!(rho > 1e-13 && rho < 1e-10, "{rho}");
+        assert!(r.rows[0].temperature_k > 500.0 && r.rows[0].altitude_m > 1e5);
+        let html = render(&results, "test");
+        for q in ["density", "temperature", "altitude"] {
+            let tag = format!(
+                "<figure class=\"plot\" data-case=\"5A\" data-quantity=\"{q}\" data-kind=\"atmosphere\"><svg"
+            );
+            assert_eq!(html.matches(&tag).count(), 1, "{tag}");
+        }
+        let at = html.find("data-quantity=\"density\"").unwrap();
+        assert!(
+            html.contains("The case has no reference rows"),
+            "{}",
+            &html[at..at + 3000]
+        );
+        let fig = &html[at..at + html[at..].find("</figure>").unwrap()];
+        let texts: Vec<&str> = fig
+            .split("</text>")
+            .filter_map(|x| x.rsplit('>').next())
+            .map(str::trim)
+            .collect();
+        // Density ticks carry a common exponent on the unit, not exponents on every tick.
+        assert!(
+            texts
+                .iter()
+                .any(|t| t.starts_with("×1e-") && t.ends_with(" kg/m³")),
+            "{texts:?}"
+        );
+        assert!(
+            texts.iter().all(|t| !t.contains("e-") || t.contains("kg")),
+            "{texts:?}"
+        );
+        assert!(html.contains(&format!(
+            "<body data-plots=\"{}\">",
+            6 + r.diffs.len() + 3 + 1
+        )));
     }
 }
