@@ -59,12 +59,6 @@ fn case_6b_matches_reference_trajectory_and_drag() {
     eprintln!("6B: drag acceleration max relative difference {worst:.3e}");
 }
 
-/// The goals of issue 16 for the harmonics cases on the reference's field (GGM05C), against
-/// every reference row. (The same bounds as `sixdof verify`'s goals for 3B and 7A.)
-const GOAL_3B_POSITION_M: f64 = 1e-5;
-const GOAL_3B_VELOCITY_M_S: f64 = 1e-8;
-const GOAL_7A_POSITION_M: f64 = 1e-4;
-
 #[test]
 fn case_3b_matches_reference_rows() {
     let reference = rows("3B");
@@ -75,8 +69,12 @@ fn case_3b_matches_reference_rows() {
         "3B: {} rows, max |dr| = {dr:.3e} m, max |dv| = {dv:.3e} m/s",
         e.time.len()
     );
-    assert!(dr < GOAL_3B_POSITION_M, "max |dr| {dr}");
-    assert!(dv < GOAL_3B_VELOCITY_M_S, "max |dv| {dv}");
+    // The goals verify reports for the reference's own field (GGM05C): 1e-5 m, 1e-8 m/s.
+    let g = reference_row_goals("3B").expect("3B has reference rows");
+    let (gr, gv) = (g.position.unwrap().value, g.velocity.unwrap().value);
+    assert_eq!((gr, gv), (1e-5, 1e-8));
+    assert!(dr < gr, "max |dr| {dr}");
+    assert!(dv < gv, "max |dv| {dv}");
 }
 
 #[test]
@@ -89,7 +87,9 @@ fn case_7a_matches_reference_rows() {
         "7A: {} rows, max |dr| = {dr:.3e} m, max |dv| = {dv:.3e} m/s",
         e.time.len()
     );
-    assert!(dr < GOAL_7A_POSITION_M, "max |dr| {dr}");
+    let gr = reference_row_goals("7A").unwrap().position.unwrap().value;
+    assert_eq!(gr, 1e-4);
+    assert!(dr < gr, "max |dr| {dr}");
 }
 
 /// The GLASS configuration (EGM2008 8×8 for 3B; the seed paper reports ≈10 m against the NESC

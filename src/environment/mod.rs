@@ -18,6 +18,6 @@ pub mod drag;
 pub mod ephemeris;
 pub mod gravity;
 pub mod gravity_torque;
-pub mod spice;
 pub mod moon_orientation;
+pub mod spice;
 pub mod third_body;

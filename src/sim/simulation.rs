@@ -10,8 +10,8 @@ use crate::environment::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
 use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
-use crate::environment::spice::Kernels;
 use crate::environment::moon_orientation::MoonOrientation;
+use crate::environment::spice::Kernels;
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
@@ -212,8 +212,12 @@ impl SunMoonSource {
         tdb_j2000_s: f64,
     ) -> Option<(Vec3, Vec3)> {
         match self {
-            SunMoonSource::Compact(e) => e.selenocentric_sun_earth_positions_j2000(tdb_j2000_s).ok(),
-            SunMoonSource::Kernels(k) => k.selenocentric_sun_earth_positions_j2000(tdb_j2000_s).ok(),
+            SunMoonSource::Compact(e) => {
+                e.selenocentric_sun_earth_positions_j2000(tdb_j2000_s).ok()
+            }
+            SunMoonSource::Kernels(k) => {
+                k.selenocentric_sun_earth_positions_j2000(tdb_j2000_s).ok()
+            }
         }
     }
 }

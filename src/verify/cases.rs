@@ -37,12 +37,6 @@ pub struct Known {
     pub explanation: &'static str,
 }
 
-/// The harmonics reference rows ran GGM05C (README, "What we learned").
-pub const GGM05C: Known = Known {
-    note: "reference used GGM05C; GEM-T1 shipped",
-    explanation: "reference used GGM05C; GEM-T1 shipped: the reference rows were produced with GGM05C (JEOD's GEM-T1 override is inert), the scenario book names GEM-T1; see README \"What we learned\" and src/environment/gravity/reference_check.rs",
-};
-
 /// Goals of the comparisons with reference rows (drag only where the scenario has drag).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RowGoals {
@@ -70,6 +64,8 @@ pub struct Rows {
     pub file: &'static str,
     pub goals: RowGoals,
     pub known: Option<Known>,
+    /// What the comparison shows, for the report's case notes (information cases).
+    pub note: Option<&'static str>,
 }
 
 impl Rows {
@@ -79,6 +75,7 @@ impl Rows {
             file,
             goals: RowGoals::NONE,
             known: None,
+            note: None,
         }
     }
 }
@@ -97,6 +94,13 @@ pub enum Ref {
     Rnp {
         file: &'static str,
         gast: Option<Goal>,
+    },
+    /// The case's gravity field alone at the reference's logged rows (state rows with the
+    /// Earth-orientation rows' matrices); goal on the acceleration residual.
+    FieldAtRows {
+        state: &'static str,
+        rnp: &'static str,
+        goal: Goal,
     },
     /// The linear gravity-gradient libration theory (the case runs with 5 s rows); the goal
     /// bounds the relative period and amplitude errors.
@@ -222,20 +226,25 @@ const GAST: Goal = goal(
     "10× inside book's RNP 1e-9",
     "A factor of ten inside the book's 1e-9 for the elements of the precession–nutation–rotation matrix (case 2), on the angle that dominates them; 5× above the reference's own 1.8e-11 rad rounding (UT1 carried as one f64 Julian date).",
 );
-const HARMONICS_CM: Goal = goal(
-    1e-2,
-    "10× inside the book",
-    "A factor of ten inside the book's 0.1 m for case 3, against the reference's 8×8 harmonics trajectory.",
-);
-const HARMONICS_CM_VELOCITY: Goal = goal(
+const HARMONICS_ROWS: Goal = goal(
     1e-5,
-    "position goal × n",
-    "The 1 cm position goal carried to velocity at the orbit's mean motion n ≈ 1.1e-3 rad/s: 1e-2 m × n ≈ 1e-5 m/s.",
+    "same field, RK4 floor",
+    "The reference's own field (GGM05C 8×8 with its μ and R, C̄20 as given): what remains is the integration floor of RK4 at 1/32 s (case 2 against Kepler: 4.5e-6 m), so 1e-5 m is that floor with a factor of 2, 10 000× inside the book's 0.1 m.",
 );
-const HARMONICS_CM_7A: Goal = goal(
-    1e-2,
-    "3B's harmonics goal",
-    "3B's 1 cm harmonics goal: 7A adds only the Sun and Moon, whose ephemeris is checked against jplephem to 1e-3 m, so the book's 10 m is no test of the model.",
+const HARMONICS_ROWS_VELOCITY: Goal = goal(
+    1e-8,
+    "position goal × n",
+    "The 1e-5 m position goal carried to velocity at the orbit's mean motion n ≈ 1.1e-3 rad/s: 1e-5 m × n ≈ 1.1e-8 m/s, rounded down to 1e-8.",
+);
+const HARMONICS_ROWS_7A: Goal = goal(
+    1e-4,
+    "3B's goal + third body",
+    "3B's field match plus the Sun and Moon on an elliptical orbit: the third-body model matches the reference's logged accelerations to 4e-14 m/s², the ephemeris is checked against jplephem to 1e-3 m; 1e-4 m leaves the elliptical orbit's larger round-off room (5× the 3B measurement) and is 100 000× inside the book's 10 m.",
+);
+const FIELD_AT_ROWS: Goal = goal(
+    1e-11,
+    "logged-orientation round-off",
+    "The field alone at the reference's logged positions with its logged Earth orientation: each logged acceleration comes from the step's last RK stage, whose precession–nutation is the previous 60 s refresh's, which leaves 3.4e-12 m/s² (3.9e-14 with that stage's orientation; src/environment/gravity/reference_check.rs). Any field, μ, R, tide or degree difference is ≥ 2.4e-9 m/s².",
 );
 const DRAG_TRAJECTORY: Goal = goal(
     1e-1,
@@ -299,12 +308,20 @@ const ORBIT_CONSERVED: Ref = Ref::Conservation { rotational: false };
 const ALL_CONSERVED: Ref = Ref::Conservation { rotational: true };
 const ROWS_3B: Rows = Rows {
     goals: RowGoals {
-        position: Some(HARMONICS_CM),
-        velocity: Some(HARMONICS_CM_VELOCITY),
+        position: Some(HARMONICS_ROWS),
+        velocity: Some(HARMONICS_ROWS_VELOCITY),
         ..RowGoals::NONE
     },
-    known: Some(GGM05C),
     ..Rows::file("RUN_3B_state_rows.csv")
+};
+const GLASS_3B: Rows = Rows {
+    note: Some("The GLASS configuration: the seed paper's tool ran 3B on EGM2008 and reported about 10 m against the NESC simulations. EGM2008 8×8 here lands 2.1 m from the reference's 3B rows (GGM05C), a fifth of that figure; the rest of the paper's 10 m is its simplified Earth orientation. Nearly all of the 2.1 m is the permanent tide in C̄20 (EGM2008's file is tide-free, GGM05C zero-tide): with EGM2008's C̄20 moved to zero-tide the run lands 5.4 cm from the GGM05C run."),
+    ..Rows::file("RUN_3B_state_rows.csv")
+};
+const FIELD_3B: Ref = Ref::FieldAtRows {
+    state: "RUN_3B_state_rows.csv",
+    rnp: "RUN_6B_rnp_rows.csv",
+    goal: FIELD_AT_ROWS,
 };
 const ROWS_6B: Rows = Rows {
     goals: RowGoals {
@@ -320,10 +337,9 @@ const RNP_6B: Ref = Ref::Rnp {
 };
 const ROWS_7A: Rows = Rows {
     goals: RowGoals {
-        position: Some(HARMONICS_CM_7A),
+        position: Some(HARMONICS_ROWS_7A),
         ..RowGoals::NONE
     },
-    known: Some(GGM05C),
     ..Rows::file("RUN_7A_state_rows.csv")
 };
 const ROWS_9D: Rows = Rows {
@@ -360,7 +376,10 @@ pub static CASES: &[Case] = &[
         &[Ref::Kepler(Some(KEPLER_RK4)), ADAPTIVE, ORBIT_CONSERVED],
     ),
     case("3A", BOOK_3, &[ADAPTIVE]),
-    case("3B", BOOK_3, &[Ref::Rows(ROWS_3B), ADAPTIVE]),
+    case("3B", BOOK_3, &[Ref::Rows(ROWS_3B), FIELD_3B, ADAPTIVE]),
+    // The GLASS configuration (EGM2008 8×8) against the 3B rows, as information: no criterion
+    // or goal applies to a field the reference did not run.
+    case("3B-egm2008", NONE, &[Ref::Rows(GLASS_3B), ADAPTIVE]),
     case("4", BOOK_4, &[Ref::Adaptive(Some(INTEGRATION_4))]),
     case("5A", BOOK_5, &[ADAPTIVE]),
     case("5B", BOOK_5, &[ADAPTIVE]),
@@ -528,7 +547,7 @@ mod tests {
                         let g = rows.goals;
                         goals.extend([g.position, g.velocity, g.attitude, g.rate, g.drag]);
                     }
-                    Ref::Libration(g) => goals.push(Some(*g)),
+                    Ref::Libration(g) | Ref::FieldAtRows { goal: g, .. } => goals.push(Some(*g)),
                     Ref::Sibling {
                         quaternion, rate, ..
                     } => goals.extend([Some(*quaternion), Some(*rate)]),

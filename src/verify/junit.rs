@@ -164,7 +164,9 @@ pub fn write(results: &[CaseResult], dir: &Path) -> std::io::Result<PathBuf> {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Goal, GGM05C};
+    use super::super::Goal;
+    /// A known reference-data defect, as the table would declare one.
+    const KNOWN_NOTE: &str = "reference rows defect (test)";
     use super::*;
     use quick_xml::events::Event;
 
@@ -213,9 +215,7 @@ mod tests {
         let mut fail = Check::new("3B", "J2000 velocity", 2e-5, "m/s");
         fail.with_goal(Some(Goal { value: 1e-5, ..g }));
         let mut known = Check::new("7A", "J2000 position", 5.2, "m");
-        known
-            .with_criterion(Some(0.1))
-            .with_known(Some(GGM05C.note));
+        known.with_criterion(Some(0.1)).with_known(Some(KNOWN_NOTE));
         let info = Check::new("7A", "energy drift", 3e-9, "");
         let results = vec![
             CaseResult {
@@ -249,7 +249,7 @@ mod tests {
         let skipped: Vec<_> = els.iter().filter(|e| e.0 == "skipped").collect();
         assert_eq!(skipped.len(), 1);
         assert!(attr(skipped[0], "message").starts_with(
-            "max error 5.200000e0 m exceeds the criterion 1.000000e-1 m (scenario book) [FAIL*: reference used GGM05C"
+            "max error 5.200000e0 m exceeds the criterion 1.000000e-1 m (scenario book) [FAIL*: reference rows defect (test)"
         ));
         let errors: Vec<_> = els.iter().filter(|e| e.0 == "error").collect();
         assert_eq!(

@@ -27,7 +27,7 @@ mod runner;
 pub mod scorecard;
 mod table;
 
-pub use cases::{Goal, GGM05C};
+pub use cases::Goal;
 pub use checks::constants::write_constants_csv;
 pub use checks::kepler::kepler_errors;
 pub use checks::rows::{reference_errors, RowErrors};

@@ -167,7 +167,7 @@ fn summary(h: &mut String, results: &[CaseResult]) {
         sm.not_run,
         if sm.ok() { 0 } else { 1 }
     );
-    *h += "<p class=\"note\">Criterion: the originating comparison process's per-point criterion (scenario book). Goal: the project's goal and a short label of what its number is grounded on (the full rationale on hover and under each case). FAIL* marks a known, documented discrepancy of the reference data (the harmonics reference rows were produced with GGM05C, not the GEM-T1 the book names and the project ships; see the README, \"What we learned\"): shown and not relaxed, but not counted in the exit status. Differences are ours − reference. Machine-readable: junit.xml (one test case per check) and summary.json beside this file.</p>\n";
+    *h += "<p class=\"note\">Criterion: the originating comparison process's per-point criterion (scenario book). Goal: the project's goal and a short label of what its number is grounded on (the full rationale on hover and under each case). FAIL* would mark a known, documented defect of the reference data (none is declared: the harmonics cases run the reference's own field, GGM05C): shown and not relaxed, but not counted in the exit status. Differences are ours − reference. Machine-readable: junit.xml (one test case per check) and summary.json beside this file.</p>\n";
     let n: usize = results.iter().map(|r| r.checks.len()).sum();
     let _ = writeln!(
         h,

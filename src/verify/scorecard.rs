@@ -349,7 +349,7 @@ fn shorten(s: &str, n: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Goal, GGM05C};
+    use super::super::Goal;
     use super::*;
 
     const G: Goal = Goal {
@@ -395,7 +395,7 @@ mod tests {
         assert_eq!(verdict(&r2), "FAIL");
         // Known discrepancies rank between pass and FAIL.
         let mut known = check("7A", "k", 5.0, Some(0.1), None);
-        known.with_known(Some(GGM05C.note));
+        known.with_known(Some("reference rows defect (test)"));
         let r3 = result("7A", vec![known, check("7A", "ok", 1e-9, Some(1.0), None)]);
         assert_eq!(worst_check(&r3).unwrap().quantity, "k");
         assert_eq!(verdict(&r3), Outcome::KnownFail.label());

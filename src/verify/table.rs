@@ -113,9 +113,15 @@ pub fn footer(sm: &Summary) -> String {
         "\n{} pass, {} FAIL, {} FAIL* (known reference-data discrepancy), {} info (no criterion), {} case(s) not run.\n",
         sm.pass, sm.fail, sm.known_fail, sm.info, sm.not_run
     );
-    s += "FAIL*: the criterion or goal is not met because the reference data differ from the scenario (e.g. the harmonics reference rows were produced with GGM05C, not the GEM-T1 the book names and we ship); shown, never relaxed, but not counted in the exit status.\n";
+    if sm.known_fail > 0 {
+        s += "FAIL*: the criterion or goal is not met because of a known, documented defect of the reference data (the `known` flag of the case's rows in src/verify/cases.rs); shown, never relaxed, but not counted in the exit status.\n";
+    }
     s += if sm.ok() {
-        "exit status 0: every criterion and goal met except the known discrepancies above.\n"
+        if sm.known_fail > 0 {
+            "exit status 0: every criterion and goal met except the known discrepancies above.\n"
+        } else {
+            "exit status 0: every criterion and goal met.\n"
+        }
     } else {
         "exit status 1: a criterion or goal failed (FAIL) or a case did not run.\n"
     };
@@ -130,7 +136,7 @@ pub fn print_table(results: &[CaseResult]) -> Summary {
 
 #[cfg(test)]
 mod tests {
-    use super::super::{Check, GGM05C};
+    use super::super::Check;
     use super::*;
 
     const G: Goal = Goal {
@@ -143,7 +149,7 @@ mod tests {
         let mut c = Check::new("x", "q", max_error, "m");
         c.with_criterion(criterion)
             .with_goal(goal.map(|value| Goal { value, ..G }))
-            .with_known(known.then_some(GGM05C.note));
+            .with_known(known.then_some("reference rows defect (test)"));
         c
     }
 
@@ -186,7 +192,7 @@ mod tests {
         assert!(s.ok());
         let table = format_table(&known_only);
         assert!(
-            table.contains("FAIL*") && table.contains("known: reference used GGM05C"),
+            table.contains("FAIL*") && table.contains("known: reference rows defect (test)"),
             "{table}"
         );
         assert!(table.contains("exit status 0"));

@@ -5,6 +5,7 @@
 pub mod adaptive;
 pub mod conservation;
 pub mod constants;
+pub mod field;
 pub mod kepler;
 pub mod libration;
 pub mod lunar;
@@ -126,6 +127,7 @@ pub fn run_all(cx: &Ctx, out: &mut Findings) {
             Ref::Kepler(goal) => kepler::check(cx, *goal, out),
             Ref::Rows(rows) => rows::check(cx, rows, out),
             Ref::Rnp { file, gast } => rnp::check(cx, file, *gast, out),
+            Ref::FieldAtRows { state, rnp, goal } => field::check(cx, state, rnp, *goal, out),
             Ref::Libration(goal) => libration::check(cx, *goal, out),
             Ref::Sibling {
                 case,

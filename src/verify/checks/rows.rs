@@ -50,6 +50,9 @@ pub fn check(cx: &Ctx, spec: &Rows, out: &mut Findings) {
     if let Some(k) = spec.known {
         out.notes.push(k.explanation.into());
     }
+    if let Some(n) = spec.note {
+        out.notes.push(n.into());
+    }
     let reference = match RefRows::load(&test_data_dir().join(spec.file)) {
         Err(e) => return out.failed(format!("reference rows unreadable: {e}")),
         Ok(r) => r,
