@@ -4,6 +4,8 @@
 //! or one listed before it (`tests/layering.rs` fails on any upward import).
 //!
 //! * [`math`]: vectors, matrices, quaternions, small numerics (imports nothing of the crate).
+//! * [`limits`]: resource limits of a run and bounded reads of regular input files (same
+//!   layer as `math`; imports nothing of the crate).
 //! * [`reference`](mod@reference): independent references (reference rows, analytic solutions).
 //! * [`frames`]: time scales, Earth orientation, geodesy, attitude conventions.
 //! * [`environment`]: the physical models (gravity, atmosphere, ephemeris, third body, drag,
@@ -18,6 +20,7 @@
 pub mod environment;
 pub mod fmi2;
 pub mod frames;
+pub mod limits;
 pub mod math;
 pub mod reference;
 pub mod sim;

@@ -12,6 +12,7 @@ use std::path::{Path, PathBuf};
 /// The layers, bottom to top: a module may import from its own layer or below.
 const LAYERS: &[(&str, u8)] = &[
     ("math", 0),
+    ("limits", 0),
     ("reference", 1),
     ("frames", 2),
     ("environment", 3),

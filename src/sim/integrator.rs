@@ -79,7 +79,8 @@ impl BulirschStoer {
     }
 
     /// Attempts macro-steps from (t, y) until one of size ≤ `h_try` (and not past `t_end`) is
-    /// accepted. Returns (t_new, y_new, suggested next step).
+    /// accepted. Returns (t_new, y_new, suggested next step), or an error when the step size
+    /// underflows (a non-finite derivative, an unreachable tolerance).
     pub fn step<F: FnMut(f64, &StateVec) -> StateVec>(
         &mut self,
         f: &mut F,
@@ -87,7 +88,7 @@ impl BulirschStoer {
         y: &StateVec,
         h_try: f64,
         t_end: f64,
-    ) -> (f64, StateVec, f64) {
+    ) -> Result<(f64, StateVec, f64), String> {
         let mut big_h = h_try.min(self.h_max).min(t_end - t);
         let f0 = f(t, y);
         self.evaluations += 1;
@@ -127,15 +128,15 @@ impl BulirschStoer {
                 } else {
                     fac
                 };
-                return (t + big_h, y_new, (big_h * fac).min(self.h_max));
+                return Ok((t + big_h, y_new, (big_h * fac).min(self.h_max)));
             }
             self.rejected += 1;
             let order = (2 * SEQ.len() - 1) as f64;
             big_h *= (0.94 * (0.65 / last_err).powf(1.0 / order)).clamp(0.05, 0.5);
-            assert!(
-                big_h > 1e-12,
-                "Bulirsch–Stoer step size underflow at t = {t}"
-            );
+            // NaN fails the comparison too.
+            if !(big_h > 1e-12) {
+                return Err(format!("Bulirsch–Stoer step size underflow at t = {t} s"));
+            }
         }
     }
 
@@ -194,7 +195,7 @@ mod tests {
         let mut bs = BulirschStoer::new(1e-13, 1e-13, 10.0);
         let (mut t, mut y, mut h) = (0.0, exact(0.0), 0.5);
         while t < 20.0 {
-            let (t2, y2, h2) = bs.step(&mut f, t, &y, h, 20.0);
+            let (t2, y2, h2) = bs.step(&mut f, t, &y, h, 20.0).unwrap();
             t = t2;
             y = y2;
             h = h2;

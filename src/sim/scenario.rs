@@ -413,6 +413,10 @@ pub struct OutputSpec {
     pub euler_sequence: Option<EulerSequence>,
 }
 
+/// Smallest distance from the Earth's centre of a vehicle state, m (below it the vehicle is
+/// inside the Earth): checked for the initial state and for restored FMU states alike.
+pub const MIN_RADIUS_M: f64 = 6.0e6;
+
 /// A scenario error: names the scenario (or file) and what is wrong.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ScenarioError {
@@ -433,7 +437,9 @@ impl Scenario {
     /// Read and parse a scenario file.
     pub fn from_file(path: &std::path::Path) -> Result<Self, ScenarioError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
+        // Bounded, regular files only: `/dev/zero` or a FIFO must not read forever or block.
+        let text = crate::limits::read_regular_text(path, crate::limits::MAX_SCENARIO_FILE_BYTES)
+            .map_err(|e| ScenarioError::Read {
             path: name.clone(),
             message: e.to_string(),
         })?;
@@ -513,22 +519,44 @@ impl Scenario {
         }
         let h = self.integrator.step_s;
         let dt = self.run.output_interval_s;
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(bad(format!("run.output_interval_s must be > 0, got {dt}")));
+        use crate::limits::{
+            MAX_OUTPUT_ROWS, MAX_STEPS_PER_RUN, MIN_OUTPUT_INTERVAL_S, MIN_STEP_S,
+        };
+        if !(dt.is_finite() && dt >= MIN_OUTPUT_INTERVAL_S) {
+            return Err(bad(format!(
+                "run.output_interval_s must be ≥ {MIN_OUTPUT_INTERVAL_S} s (the limit of the output interval), got {dt}"
+            )));
         }
-        if !(h.is_finite() && h > 0.0) {
-            return Err(bad(format!("integrator.step_s must be > 0, got {h}")));
+        if !(h.is_finite() && h >= MIN_STEP_S) {
+            return Err(bad(format!(
+                "integrator.step_s must be ≥ {MIN_STEP_S} s (the limit of the integration step), got {h}"
+            )));
         }
         if self.integrator.kind == IntegratorKind::Rk4 {
             let n = dt / h;
-            if (n - n.round()).abs() > 1e-9 * n.max(1.0) {
+            if n.round() < 1.0 || (n - n.round()).abs() > 1e-9 * n.max(1.0) {
                 return Err(bad(format!(
                     "integrator.step_s {h} does not divide run.output_interval_s {dt}"
                 )));
             }
+            let steps = self.run.duration_s / h;
+            if steps > MAX_STEPS_PER_RUN as f64 {
+                return Err(bad(format!(
+                    "run.duration_s {} s at integrator.step_s {h} s is {steps:.3e} steps, more than the limit of {MAX_STEPS_PER_RUN:.0e} steps per run (shorten the run or lengthen the step)",
+                    self.run.duration_s
+                )));
+            }
         }
-        if !(self.integrator.rel_tol > 0.0 && self.integrator.abs_tol > 0.0) {
-            return Err(bad("integrator tolerances must be > 0".into()));
+        let rows = self.run.duration_s / dt;
+        if rows > MAX_OUTPUT_ROWS as f64 {
+            return Err(bad(format!(
+                "run.duration_s {} s at run.output_interval_s {dt} s is {rows:.3e} rows, more than the limit of {MAX_OUTPUT_ROWS:.0e} output rows per run",
+                self.run.duration_s
+            )));
+        }
+        let tol_ok = |x: f64| x.is_finite() && x > 0.0;
+        if !(tol_ok(self.integrator.rel_tol) && tol_ok(self.integrator.abs_tol)) {
+            return Err(bad("integrator tolerances must be finite and > 0".into()));
         }
         if !self.constants_only {
             if !(self.vehicle.mass_kg.is_finite() && self.vehicle.mass_kg > 0.0) {
@@ -545,7 +573,7 @@ impl Scenario {
                 return Err(bad("vehicle.inertia_kg_m2 is not positive definite".into()));
             }
             let r = nalgebra::Vector3::from(self.orbit.position_j2000_m);
-            if r.norm() < 6.0e6 {
+            if r.norm() < MIN_RADIUS_M {
                 return Err(bad(format!(
                     "orbit.position_j2000_m is inside the Earth (|r| = {} m)",
                     r.norm()
@@ -591,6 +619,12 @@ impl Scenario {
                     g.gradient_order, g.gradient_degree
                 )));
             }
+        }
+        if self.atmosphere.model == AtmosphereModelKind::Met {
+            let a = &self.atmosphere;
+            crate::environment::atmosphere::MetModel::new(a.f107, a.f107_avg, a.ap)
+                .check_inputs()
+                .map_err(|m| bad(format!("atmosphere (MET): {m}")))?;
         }
         if self.atmosphere.model == AtmosphereModelKind::Constant
             && !(self.atmosphere.density_kg_m3 >= 0.0 && self.atmosphere.density_kg_m3.is_finite())
@@ -718,6 +752,74 @@ mod tests {
         let mut sc = case("2").unwrap();
         sc.vehicle.inertia_kg_m2[0][1] = 1.0;
         assert!(sc.validate().unwrap_err().to_string().contains("symmetric"));
+    }
+
+    #[test]
+    fn runs_beyond_the_resource_limits_are_refused_before_they_start() {
+        let err = |f: &dyn Fn(&mut Scenario)| {
+            let mut sc = case("2").unwrap();
+            f(&mut sc);
+            sc.validate().unwrap_err().to_string()
+        };
+        // The inputs: a 4.8 TB row allocation, a step of hours' work, a 1e-320 interval.
+        let e = err(&|s| s.run.duration_s = 1e12);
+        assert!(e.contains("limit of 1e8 steps per run"), "{e}");
+        let e = err(&|s| s.integrator.step_s = 1e-9);
+        assert!(e.contains("integrator.step_s must be ≥ 0.0001 s"), "{e}");
+        let e = err(&|s| s.run.output_interval_s = 1e-320);
+        assert!(
+            e.contains("run.output_interval_s must be ≥ 0.0001 s"),
+            "{e}"
+        );
+        // An output interval shorter than the RK4 step used to pass the divisibility check.
+        let e = err(&|s| s.run.output_interval_s = 0.001);
+        assert!(e.contains("does not divide"), "{e}");
+        let e = err(&|s| {
+            s.integrator.kind = IntegratorKind::BulirschStoer;
+            s.run.output_interval_s = 0.001;
+            s.run.duration_s = 1e5;
+        });
+        assert!(e.contains("limit of 1e7 output rows"), "{e}");
+        let e = err(&|s| s.integrator.rel_tol = f64::INFINITY);
+        assert!(e.contains("tolerances must be finite"), "{e}");
+        // The limits leave room: 36 days at the NESC step.
+        let mut sc = case("2").unwrap();
+        sc.run.duration_s = 36.0 * 86_400.0;
+        sc.validate().unwrap();
+    }
+
+    #[test]
+    fn met_inputs_outside_the_model_ranges_are_refused() {
+        let err = |f: &dyn Fn(&mut AtmosphereSpec)| {
+            let mut sc = case("6B").unwrap();
+            f(&mut sc.atmosphere);
+            sc.validate().map_err(|e| e.to_string())
+        };
+        let e = err(&|a| a.ap = 1e308).unwrap_err();
+        assert!(
+            e.contains("ap = 1e308 is outside MET's valid range 0–400"),
+            "{e}"
+        );
+        let e = err(&|a| a.ap = -1.0).unwrap_err();
+        assert!(e.contains("ap = -1.0"), "{e}");
+        let e = err(&|a| a.f107 = -5.0).unwrap_err();
+        assert!(e.contains("F10.7 = -5.0"), "{e}");
+        let e = err(&|a| a.f107_avg = 251.0).unwrap_err();
+        assert!(e.contains("F10.7 mean = 251.0"), "{e}");
+        let e = err(&|a| a.f107 = f64::NAN).unwrap_err();
+        assert!(e.contains("F10.7 = NaN"), "{e}");
+        // The NESC maximum-activity level is inside.
+        err(&|a| (a.f107, a.f107_avg, a.ap) = (250.0, 250.0, 25.0)).unwrap();
+    }
+
+    #[test]
+    fn scenario_files_must_be_regular_files() {
+        let e = Scenario::from_file(std::path::Path::new("/dev/zero")).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("not a regular file (a character device)"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -58,6 +58,10 @@ pub enum SimError {
     NonFinite { t: f64 },
     #[error("cannot advance to t = {target} s: {reason}")]
     BadTarget { target: f64, reason: String },
+    #[error("advancing to t = {target} s takes more than {limit} integration steps (the limit of one call; stopped at t = {t} s)")]
+    StepLimit { target: f64, limit: u64, t: f64 },
+    #[error("interrupted at t = {t} s")]
+    Interrupted { t: f64 },
 }
 
 /// Loads from an external controller (FMU inputs), held over each integration step.
@@ -200,6 +204,8 @@ pub struct Simulation {
     warnings: Vec<String>,
     warned: Vec<WarningKind>,
     pub inputs: ExternalInputs,
+    /// Checked before every integration step: set (e.g. by a SIGINT handler) to stop a run.
+    interrupt: Option<Arc<std::sync::atomic::AtomicBool>>,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -376,6 +382,7 @@ impl Simulation {
             warnings: Vec::new(),
             warned: Vec::new(),
             inputs: ExternalInputs::default(),
+            interrupt: None,
         };
         // Evaluate once at t = 0 so a model that cannot run here fails now, not mid-run.
         sim.step_context(0.0)?;
@@ -402,6 +409,21 @@ impl Simulation {
     }
     pub fn is_adaptive(&self) -> bool {
         self.adaptive.is_some()
+    }
+
+    /// A flag checked before every integration step: once it is set, advancing fails with
+    /// [`SimError::Interrupted`] (the state stays that of the last completed step).
+    pub fn set_interrupt(&mut self, flag: Arc<std::sync::atomic::AtomicBool>) {
+        self.interrupt = Some(flag);
+    }
+
+    fn check_interrupt(&self) -> Result<(), SimError> {
+        match &self.interrupt {
+            Some(f) if f.load(std::sync::atomic::Ordering::Relaxed) => {
+                Err(SimError::Interrupted { t: self.t })
+            }
+            _ => Ok(()),
+        }
     }
 
     /// Warnings raised during the run (each once), e.g. an altitude outside a model's range.
@@ -567,7 +589,17 @@ impl Simulation {
         let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &ctx);
         let (t1, mut y1) = match (kind, self.adaptive.take()) {
             (StepKind::Adaptive { t_limit }, Some((mut bs, h_try))) => {
-                let (t1, y1, h_next) = bs.step(&mut f, t0, &y, h_try, t_limit);
+                let stepped = bs.step(&mut f, t0, &y, h_try, t_limit);
+                let (t1, y1, h_next) = match stepped {
+                    Ok(x) => x,
+                    Err(reason) => {
+                        self.adaptive = Some((bs, h_try));
+                        return Err(SimError::BadTarget {
+                            target: t_limit,
+                            reason,
+                        });
+                    }
+                };
                 self.adaptive = Some((bs, h_next));
                 (
                     if (t_limit - t1).abs() < 1e-9 {
@@ -612,18 +644,37 @@ impl Simulation {
         b
     }
 
-    /// Integrates to `target` (RK4: must lie on the step grid).
+    /// Integrates to `target` (RK4: must lie on the step grid), in at most
+    /// [`MAX_STEPS_PER_RUN`](crate::limits::MAX_STEPS_PER_RUN) steps.
     pub fn advance_to(&mut self, target: f64) -> Result<(), SimError> {
+        self.advance_to_within(target, crate::limits::MAX_STEPS_PER_RUN)
+    }
+
+    /// [`Self::advance_to`] in at most `max_steps` integration steps: RK4 checks the count
+    /// before the first step; an adaptive integration stops with [`SimError::StepLimit`] when
+    /// it has taken that many (a step size collapsing towards zero cannot run forever).
+    pub fn advance_to_within(&mut self, target: f64, max_steps: u64) -> Result<(), SimError> {
         if !target.is_finite() || target < self.t - 1e-12 {
             return Err(SimError::BadTarget {
                 target,
                 reason: format!("current time is {} s", self.t),
             });
         }
+        let limit = |t| SimError::StepLimit {
+            target,
+            limit: max_steps,
+            t,
+        };
         if self.adaptive.is_some() {
+            let mut taken = 0u64;
             while self.t < target - 1e-9 {
+                if taken >= max_steps {
+                    return Err(limit(self.t));
+                }
+                self.check_interrupt()?;
                 let lim = self.next_breakpoint(self.t, target);
                 self.step_once(lim)?;
+                taken += 1;
             }
             self.t = target;
         } else {
@@ -635,7 +686,11 @@ impl Simulation {
                     reason: format!("not a multiple of the integration step {} s", self.h),
                 });
             }
+            if n_round - self.step_index as f64 > max_steps as f64 {
+                return Err(limit(self.t));
+            }
             while self.step_index < n_round as u64 {
+                self.check_interrupt()?;
                 self.step_once(target)?;
             }
         }
@@ -704,7 +759,51 @@ impl Simulation {
         if snap.h_next.is_some() != self.adaptive.is_some() {
             return Err(bad("snapshot was taken with a different integrator"));
         }
-        self.state = BodyState::from_vec(&StateVec::from_column_slice(&snap.state));
+        // A snapshot is only ever one this simulation could have reached: finite values, a
+        // unit quaternion, a position the scenario would accept, and RK4 time and step index
+        // on the same grid (a step index behind `t` made doStep return without advancing).
+        if !(snap.state.iter().chain(&snap.inputs).all(|x| x.is_finite())
+            && snap.t.is_finite()
+            && snap.t >= 0.0)
+        {
+            return Err(bad("snapshot has a non-finite or negative value"));
+        }
+        let st = BodyState::from_vec(&StateVec::from_column_slice(&snap.state));
+        let r = st.r_j2000_m.norm();
+        if r < crate::sim::scenario::MIN_RADIUS_M {
+            return Err(bad(&format!(
+                "snapshot position |r| = {r} m is inside the Earth (< {} m)",
+                crate::sim::scenario::MIN_RADIUS_M
+            )));
+        }
+        let qn = st.q_j2000_to_body.norm();
+        if (qn - 1.0).abs() > 1e-9 {
+            return Err(bad(&format!("snapshot quaternion has norm {qn}, not 1")));
+        }
+        match snap.h_next {
+            None => {
+                let k = snap.step_index as f64;
+                let on_grid = snap.t == k * self.h;
+                let inside = snap.t > k * self.h && snap.t < (k + 1.0) * self.h;
+                if !(on_grid || inside) {
+                    return Err(bad(&format!(
+                        "snapshot step index {} does not match its time {} s at the step {} s",
+                        snap.step_index, snap.t, self.h
+                    )));
+                }
+            }
+            Some(h) => {
+                let max = self.scenario.run.output_interval_s;
+                if snap.step_index != 0 || !(h > 0.0 && h <= max.max(10.0)) {
+                    return Err(bad(&format!(
+                        "snapshot of an adaptive run has step index {} and next step {h} s (need 0 and (0, {}] s)",
+                        snap.step_index,
+                        max.max(10.0)
+                    )));
+                }
+            }
+        }
+        self.state = st;
         self.t = snap.t;
         self.step_index = snap.step_index;
         if let (Some(a), Some(h)) = (self.adaptive.as_mut(), snap.h_next) {
@@ -771,21 +870,36 @@ impl Simulation {
     /// Runs the whole scenario, returning one row per output interval (t = 0 and the final time
     /// included). `progress` receives the simulation time after each row.
     pub fn run(&mut self, mut progress: impl FnMut(f64)) -> Result<Vec<Outputs>, SimError> {
+        let mut rows = Vec::new();
+        self.run_streaming(|o| {
+            rows.push(*o);
+            progress(o.time_s);
+            Ok::<(), SimError>(())
+        })?;
+        Ok(rows)
+    }
+
+    /// Runs the whole scenario, handing each output row to `sink` as soon as it exists (rows
+    /// are not kept): t = 0, every output interval, and the final time when off that grid.
+    /// A sink error stops the run and is returned.
+    pub fn run_streaming<E: From<SimError>>(
+        &mut self,
+        mut sink: impl FnMut(&Outputs) -> Result<(), E>,
+    ) -> Result<(), E> {
         let dt = self.scenario.run.output_interval_s;
         let dur = self.scenario.run.duration_s;
-        let n = (dur / dt + 1e-9).floor() as usize;
-        let mut rows = Vec::with_capacity(n + 2);
-        rows.push(self.outputs());
+        // Bounded by the scenario's row limit (validated).
+        let n = (dur / dt + 1e-9).floor() as u64;
+        sink(&self.outputs())?;
         for k in 1..=n {
             self.advance_to(k as f64 * dt)?;
-            rows.push(self.outputs());
-            progress(self.t);
+            sink(&self.outputs())?;
         }
         if dur - n as f64 * dt > 1e-9 {
             self.advance_to(dur)?;
-            rows.push(self.outputs());
+            sink(&self.outputs())?;
         }
-        Ok(rows)
+        Ok(())
     }
 }
 

@@ -222,7 +222,38 @@ struct DayTerms {
     semiannual_factors: [f64; 2],
 }
 
+/// Valid input ranges of MET-V2.0 (NASA/TM-2002-211786, Table 1 "INDATA array definition"):
+/// daily F10.7 0–400, its six-rotation mean 0–250 (1e-22 W m⁻² Hz⁻¹), ap 0–400, Kp 0–9.
+/// Outside them the exospheric temperature leaves the model's fit (Ap = 1e308 gives a NaN
+/// temperature column, a negative flux a temperature below the model's floor).
+pub const MET_F107_RANGE: (f64, f64) = (0.0, 400.0);
+pub const MET_F107_AVG_RANGE: (f64, f64) = (0.0, 250.0);
+pub const MET_AP_RANGE: (f64, f64) = (0.0, 400.0);
+pub const MET_KP_RANGE: (f64, f64) = (0.0, 9.0);
+
 impl MetModel {
+    /// Checks the activity inputs against the model's valid ranges ([`MET_F107_RANGE`] …);
+    /// the error names the input, its value and the range.
+    pub fn check_inputs(&self) -> Result<(), String> {
+        let (name, x, (lo, hi)) = match self.geomagnetic {
+            GeomagneticIndex::Ap(ap) => ("ap", ap, MET_AP_RANGE),
+            GeomagneticIndex::Kp(kp) => ("Kp", kp, MET_KP_RANGE),
+        };
+        for (what, v, (a, b)) in [
+            ("F10.7", self.f107, MET_F107_RANGE),
+            ("F10.7 mean", self.f107_avg, MET_F107_AVG_RANGE),
+            (name, x, (lo, hi)),
+        ] {
+            // NaN fails both comparisons.
+            if !(v >= a && v <= b) {
+                return Err(format!(
+                    "{what} = {v:?} is outside MET's valid range {a}–{b} (MET-V2.0 Table 1)"
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// MET with the reference solar-position routine and a linear `ap` index.
     pub fn new(f107: f64, f107_avg: f64, ap: f64) -> Self {
         Self {

@@ -10,7 +10,8 @@ mod reference_6b;
 
 pub use met::{
     GeomagneticIndex, MetDayMemo, MetModel, MetState, MetThermodynamics, SolarAngles,
-    SolarPositionModel, SpeciesDensities, MET_MAX_ALTITUDE_M, MET_MIN_ALTITUDE_M,
+    SolarPositionModel, SpeciesDensities, MET_AP_RANGE, MET_F107_AVG_RANGE, MET_F107_RANGE,
+    MET_KP_RANGE, MET_MAX_ALTITUDE_M, MET_MIN_ALTITUDE_M,
 };
 
 use thiserror::Error;

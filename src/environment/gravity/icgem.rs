@@ -10,6 +10,13 @@
 //! reference epoch is taken), and `trnd`/`dot`/`acos`/`asin` time-variable correction lines, which
 //! are skipped and counted in [`GravityField::ignored_lines`]. Unnormalised fields are rejected.
 //!
+//! Completeness and plausibility: a field must give every coefficient of degrees 2 to its
+//! `max_degree` (degree 0 and 1 lines are optional), each finite with |C̄|, |S̄| ≤ 1 (beyond
+//! C̄00) and S̄n0 = 0, with the error columns its `errors` keyword declares, and the file must
+//! end its last line with a line break; anything else is an error naming the line (a truncated
+//! or edited file never runs as a different field). Memory follows the lines actually present,
+//! not the header's `max_degree`.
+//!
 //! Degree-0/1 convention: the evaluator ([`super::harmonics`]) takes C̄00 = 1 exactly and no
 //! degree-1 terms (origin at the centre of mass), as the reference simulation does. So that a
 //! file can never be silently mis-evaluated, the loader *rejects* files whose C̄00 differs from
@@ -48,8 +55,8 @@ pub enum CoefficientErrors {
 
 /// A static spherical-harmonic gravity field with fully normalised coefficients.
 ///
-/// `c[n][m]`, `s[n][m]` for `0 ≤ m ≤ n ≤ max_degree` (`c[n].len() == n + 1`); coefficients absent
-/// from the file are zero, except C̄00 which is 1.
+/// `c[n][m]`, `s[n][m]` for `0 ≤ m ≤ n ≤ max_degree` (`c[n].len() == n + 1`); C̄00 is 1 and
+/// the degree-1 terms are zero.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GravityField {
     /// `modelname` from the header (or the source name when absent).
@@ -73,6 +80,17 @@ pub struct GravityField {
 /// The GEM-T1 field shipped in `data/earth_GEMT1.gfc` (36×36), embedded at compile time.
 pub const GEMT1_GFC: &str = include_str!("../../../data/earth_GEMT1.gfc");
 
+/// One coefficient line.
+struct Entry {
+    n: usize,
+    m: usize,
+    c: f64,
+    s: f64,
+    line: usize,
+    /// A `gfct` line (may repeat per validity interval).
+    repeatable: bool,
+}
+
 fn parse_f64(tok: &str) -> Option<f64> {
     let v: f64 = if tok.contains(['D', 'd']) {
         tok.replace(['D', 'd'], "E").parse().ok()?
@@ -93,11 +111,12 @@ impl GravityField {
     pub fn from_gfc_file(path: impl AsRef<Path>) -> Result<GravityField, GfcError> {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| GfcError {
-            source_name: name.clone(),
-            line: 0,
-            message: format!("cannot read file: {e}"),
-        })?;
+        let text = crate::limits::read_regular_text(path, crate::limits::MAX_DATA_FILE_BYTES)
+            .map_err(|e| GfcError {
+                source_name: name.clone(),
+                line: 0,
+                message: format!("cannot read file: {e}"),
+            })?;
         Self::from_gfc_str(&text, &name)
     }
 
@@ -202,16 +221,22 @@ impl GravityField {
         let max_degree =
             max_degree.ok_or_else(|| err(head_line, "header lacks `max_degree`".into()))?;
 
-        let mut c: Vec<Vec<f64>> = (0..=max_degree).map(|n| vec![0.0; n + 1]).collect();
-        let mut s: Vec<Vec<f64>> = (0..=max_degree).map(|n| vec![0.0; n + 1]).collect();
-        // Line number where each coefficient was set (0 = not set).
-        let mut set_at: Vec<Vec<usize>> = (0..=max_degree).map(|n| vec![0; n + 1]).collect();
-        c[0][0] = 1.0;
+        // Coefficient lines first, validated one by one; the triangle of coefficients is only
+        // allocated once the lines hold all of it (a header's max_degree alone, e.g. 1e6,
+        // allocates nothing).
+        let mut entries: Vec<Entry> = Vec::new();
         let mut ignored_lines = 0;
-
+        // Columns a `gfc` line has after L M C S: the error estimates the header declares.
+        let sigma_columns = match errors {
+            CoefficientErrors::No => 0,
+            CoefficientErrors::Formal | CoefficientErrors::Calibrated => 2,
+            CoefficientErrors::CalibratedAndFormal => 4,
+        };
+        let mut last_data_line = head_line;
         for (ln, raw) in lines {
             let toks: Vec<&str> = raw.split_whitespace().collect();
             let Some(&key) = toks.first() else { continue };
+            last_data_line = ln;
             match key {
                 "gfc" | "gfct" => {}
                 "trnd" | "dot" | "acos" | "asin" => {
@@ -225,6 +250,15 @@ impl GravityField {
                     ln,
                     format!(
                         "`{key}` line needs L M C S, found {} fields",
+                        toks.len() - 1
+                    ),
+                ));
+            }
+            if toks.len() < 5 + sigma_columns {
+                return Err(err(
+                    ln,
+                    format!(
+                        "`{key}` line has {} fields, the header's `errors` needs L M C S and {sigma_columns} error columns (truncated line?)",
                         toks.len() - 1
                     ),
                 ));
@@ -248,19 +282,10 @@ impl GravityField {
                 .ok_or_else(|| err(ln, format!("bad number `{}` for C", toks[3])))?;
             let sv = parse_f64(toks[4])
                 .ok_or_else(|| err(ln, format!("bad number `{}` for S", toks[4])))?;
-            if set_at[n][m] != 0 {
-                if key == "gfct" {
-                    // ICGEM 2.0 repeats `gfct` per validity interval: keep the first.
-                    ignored_lines += 1;
-                    continue;
+            for t in &toks[5..5 + sigma_columns] {
+                if !parse_f64(t).is_some_and(|x| x >= 0.0) {
+                    return Err(err(ln, format!("bad error estimate `{t}`")));
                 }
-                return Err(err(
-                    ln,
-                    format!(
-                        "duplicate coefficient ({n},{m}), first given on line {}",
-                        set_at[n][m]
-                    ),
-                ));
             }
             if n == 0 && (cv - 1.0).abs() > 1e-12 {
                 return Err(err(
@@ -274,9 +299,95 @@ impl GravityField {
                     format!("non-zero degree-1 coefficient ({n},{m}) not supported: the evaluator assumes a centre-of-mass origin"),
                 ));
             }
-            c[n][m] = if n == 0 { 1.0 } else { cv };
-            s[n][m] = if m == 0 { 0.0 } else { sv };
-            set_at[n][m] = ln;
+            // Fully normalised coefficients of a gravity field are far below 1 beyond C̄00
+            // (Earth: |C̄20| = 4.8e-4); 1e300 is an edit or a corruption, not a field.
+            if n > 0 && (cv.abs() > 1.0 || sv.abs() > 1.0) {
+                return Err(err(
+                    ln,
+                    format!("coefficient ({n},{m}) C = {cv}, S = {sv}: a fully normalised coefficient beyond C00 must have |C|, |S| ≤ 1"),
+                ));
+            }
+            if m == 0 && sv != 0.0 {
+                return Err(err(
+                    ln,
+                    format!("S({n},0) = {sv}: a zonal term has no sine coefficient (must be 0)"),
+                ));
+            }
+            entries.push(Entry {
+                n,
+                m,
+                c: cv,
+                s: sv,
+                line: ln,
+                repeatable: key == "gfct",
+            });
+        }
+        // A file cut inside its last line still parses (a number cut short is a number):
+        // a complete file ends its last line with a line break.
+        if !text.ends_with('\n') && last_data_line > head_line {
+            return Err(err(
+                last_data_line,
+                "the file ends inside this line, without a line break: truncated?".into(),
+            ));
+        }
+        // Duplicates (ICGEM 2.0 repeats `gfct` per validity interval: the first is kept).
+        entries.sort_by_key(|e| (e.n, e.m, e.line));
+        let mut unique: Vec<Entry> = Vec::with_capacity(entries.len());
+        for e in entries {
+            match unique.last() {
+                Some(p) if (p.n, p.m) == (e.n, e.m) => {
+                    if e.repeatable {
+                        ignored_lines += 1;
+                    } else {
+                        return Err(err(
+                            e.line,
+                            format!(
+                                "duplicate coefficient ({},{}), first given on line {}",
+                                e.n, e.m, p.line
+                            ),
+                        ));
+                    }
+                }
+                _ => unique.push(e),
+            }
+        }
+        // Every coefficient of degrees 2..=max_degree must be there: a missing C̄20 or a file
+        // cut after its header would otherwise be a different field, silently.
+        let present = unique.iter().filter(|e| e.n >= 2).count();
+        // (N+1)(N+2)/2 − 3 terms of degrees 2..=N, in u128: any header value is representable.
+        let big_n = max_degree as u128;
+        let expected = if max_degree >= 2 {
+            (big_n + 1) * (big_n + 2) / 2 - 3
+        } else {
+            0
+        };
+        if present as u128 != expected {
+            let mut next = unique.iter().filter(|e| e.n >= 2).map(|e| (e.n, e.m));
+            let mut first_missing = None;
+            'scan: for n in 2..=max_degree {
+                for m in 0..=n {
+                    if next.next() != Some((n, m)) {
+                        first_missing = Some((n, m));
+                        break 'scan;
+                    }
+                }
+            }
+            let (n, m) = first_missing.unwrap_or((max_degree, max_degree));
+            return Err(err(
+                last_data_line.max(head_line),
+                format!(
+                    "incomplete field: {present} of the {expected} coefficients of degrees 2..{max_degree} (max_degree) are given, the first missing is ({n},{m}) (truncated file?)"
+                ),
+            ));
+        }
+        let mut c: Vec<Vec<f64>> = (0..=max_degree).map(|n| vec![0.0; n + 1]).collect();
+        let mut s: Vec<Vec<f64>> = (0..=max_degree).map(|n| vec![0.0; n + 1]).collect();
+        c[0][0] = 1.0;
+        for e in &unique {
+            if e.n >= 2 {
+                c[e.n][e.m] = e.c;
+                s[e.n][e.m] = e.s;
+            }
         }
 
         Ok(GravityField {
@@ -370,9 +481,15 @@ gfc     2    1   -0.206615509074176D-09  0.138441389137979D-08  0.7063781502D-11
 gfc     2    2    0.243938357328313D-05 -0.140027370385934D-05  0.7230231722D-11  0.7425816951D-11
 gfct    3    0    0.957161207093473D-06  0.000000000000000D+00  0.5731430751D-11  0.0000000000D+00 20000101.0000
 trnd    3    0    1.0D-12 0.0 0.0 0.0
+gfc     3    1    0.203046201047D-05  0.248200415856D-06  1.0D-12 1.0D-12
+gfc     3    2    0.904787894809D-06 -0.619005221805D-06  1.0D-12 1.0D-12
+gfc     3    3    0.721321757121D-06  0.141434926192D-05  1.0D-12 1.0D-12
 gfc     4    4   -0.188560802735D-06  0.308853169333D-06  1.0D-12 1.0D-12
 gfc     1    0    0.0 0.0 0.0 0.0
 gfc     4    0    0.540003243939D-06  0.0 1.0D-12 0.0
+gfc     4    1   -0.536157389388D-06 -0.473567346518D-06  1.0D-12 1.0D-12
+gfc     4    2    0.350501623962D-06  0.662480026275D-06  1.0D-12 1.0D-12
+gfc     4    3    0.990856766672D-06 -0.200956723567D-06  1.0D-12 1.0D-12
 ";
         let f = load(text).unwrap();
         assert_eq!(f.name, "EGM2008");
@@ -385,7 +502,7 @@ gfc     4    0    0.540003243939D-06  0.0 1.0D-12 0.0
         assert_eq!(f.s[2][2], -0.140027370385934e-5);
         assert_eq!(f.c[3][0], 0.957161207093473e-6);
         assert_eq!(f.c[4][4], -0.188560802735e-6);
-        assert_eq!(f.c[3][3], 0.0);
+        assert_eq!(f.c[3][3], 0.721321757121e-6);
         assert_eq!(f.ignored_lines, 1);
         // The evaluator accepts it at full and truncated size.
         let mut g = super::super::SphericalHarmonicGravity::new(&f, 4, 4).unwrap();
@@ -448,6 +565,91 @@ gfc     4    0    0.540003243939D-06  0.0 1.0D-12 0.0
             (9, true),
             "{m}"
         );
+    }
+
+    /// A complete degree-3 body after `HEAD`, `edit` applied to the line of (n, m).
+    fn body3(edit: &dyn Fn(usize, usize, String) -> String) -> String {
+        let mut b = format!("{HEAD}end_of_head\n");
+        for n in 2..=3 {
+            for m in 0..=n {
+                let s = if m == 0 { "0.0" } else { "1.0e-7" };
+                b.push_str(&edit(n, m, format!("gfc {n} {m} -2.0e-6 {s}\n")));
+            }
+        }
+        b
+    }
+
+    #[test]
+    fn truncated_or_edited_fields_are_refused() {
+        let keep = |_: usize, _: usize, l: String| l;
+        assert!(load(&body3(&keep)).is_ok());
+        // The header alone.
+        let (l, m) = line_of(load(&format!("{HEAD}end_of_head\n")));
+        assert_eq!(l, 7);
+        assert!(
+            m.contains("0 of the 7 coefficients") && m.contains("(2,0)"),
+            "{m}"
+        );
+        // C20 missing.
+        let (_, m) = line_of(load(&body3(&|n, m, l| {
+            if (n, m) == (2, 0) {
+                String::new()
+            } else {
+                l
+            }
+        })));
+        assert!(
+            m.contains("6 of the 7") && m.contains("first missing is (2,0)"),
+            "{m}"
+        );
+        // Cut mid-number: the last line ends without a line break.
+        let full = body3(&keep);
+        let cut = &full[..full.len() - 4];
+        let (l, m) = line_of(load(cut));
+        assert_eq!(l, 14);
+        assert!(m.contains("without a line break"), "{m}");
+        // Cut after a whole line: the rest of the field is missing.
+        let cut = &full[..full.rfind("gfc 3 3").unwrap()];
+        let (_, m) = line_of(load(cut));
+        assert!(m.contains("first missing is (3,3)"), "{m}");
+        // Implausible and non-finite values.
+        let (l, m) = line_of(load(&body3(&|n, m, l| {
+            if (n, m) == (3, 1) {
+                "gfc 3 1 1e300 0.0\n".into()
+            } else {
+                l
+            }
+        })));
+        assert!(l == 12 && m.contains("|C|, |S| ≤ 1"), "{l}: {m}");
+        let (_, m) = line_of(load(&body3(&|n, m, l| {
+            if (n, m) == (2, 0) {
+                "gfc 2 0 -4.8e-4 1e-9\n".into()
+            } else {
+                l
+            }
+        })));
+        assert!(m.contains("zonal term has no sine"), "{m}");
+        let (_, m) = line_of(load(&body3(&|n, m, l| {
+            if (n, m) == (2, 2) {
+                "gfc 2 2 inf 0.0\n".into()
+            } else {
+                l
+            }
+        })));
+        assert!(m.contains("bad number `inf`"), "{m}");
+        // Declared error columns must be there.
+        let with_errors = body3(&keep).replace("norm fully", "errors formal\nnorm fully");
+        let (_, m) = line_of(load(&with_errors));
+        assert!(m.contains("2 error columns"), "{m}");
+    }
+
+    #[test]
+    fn a_huge_max_degree_allocates_nothing_and_is_refused() {
+        let t = std::time::Instant::now();
+        let text = HEAD.replace("max_degree 3", "max_degree 100000000") + "end_of_head\n";
+        let (_, m) = line_of(load(&text));
+        assert!(m.contains("0 of the 5000000149999998 coefficients"), "{m}");
+        assert!(t.elapsed().as_secs_f64() < 1.0);
     }
 
     #[test]
