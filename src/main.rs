@@ -5,7 +5,9 @@ use clap::{Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 use sixdof::sim::scenario::{self, IntegratorKind, Scenario};
 use sixdof::sim::simulation::{DataDir, Simulation};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Arc;
 
 #[derive(Parser)]
 #[command(
@@ -122,7 +124,198 @@ fn progress_bar(total: f64, quiet: bool) -> ProgressBar {
     pb
 }
 
-fn run(args: RunArgs, data: &DataDir) -> Result<()> {
+/// What SIGINT/SIGTERM set: `stop` (checked before every integration step and at every
+/// row) and the number of the signal; a second signal ends the process at once.
+struct Signals {
+    stop: Arc<AtomicBool>,
+    which: Arc<AtomicUsize>,
+}
+
+fn install_signal_handlers() -> Result<Signals> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let stop = Arc::new(AtomicBool::new(false));
+    let which = Arc::new(AtomicUsize::new(0));
+    for sig in [SIGINT, SIGTERM] {
+        // Registered first, so it sees the flag as the previous signal left it.
+        signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(&stop))?;
+        signal_hook::flag::register(sig, Arc::clone(&stop))?;
+        signal_hook::flag::register_usize(sig, Arc::clone(&which), sig as usize)?;
+    }
+    Ok(Signals { stop, which })
+}
+
+/// The `--out` file of a run: rows stream into `OUT.partial` beside it, renamed to `OUT` only
+/// when the run has succeeded (an existing `OUT` is never truncated before that); on a failure
+/// or an interrupt the rows done stay in `OUT.partial`. A character device or FIFO
+/// (`/dev/stdout`, `/dev/full`) is written directly, every write checked.
+struct OutFile {
+    out: PathBuf,
+    partial: Option<PathBuf>,
+    w: std::io::BufWriter<std::fs::File>,
+    line: String,
+    rows: u64,
+}
+
+fn partial_path(out: &Path) -> PathBuf {
+    let mut p = out.as_os_str().to_owned();
+    p.push(".partial");
+    PathBuf::from(p)
+}
+
+/// (device, inode) of an existing file.
+fn file_id(p: &Path) -> Option<(u64, u64)> {
+    use std::os::unix::fs::MetadataExt;
+    std::fs::metadata(p).ok().map(|m| (m.dev(), m.ino()))
+}
+
+impl OutFile {
+    /// Refuses an `--out` (or its `.partial`) that is one of the run's input files, by file
+    /// identity (so links and `./` spellings count), before anything is written.
+    fn create(out: &Path, inputs: &[(&str, PathBuf)]) -> Result<Self> {
+        let partial = partial_path(out);
+        for candidate in [out, partial.as_path()] {
+            let Some(id) = file_id(candidate) else {
+                continue;
+            };
+            for (what, input) in inputs {
+                if file_id(input) == Some(id) {
+                    bail!(
+                        "--out {}: {} is the {what} {} of this run: refusing to overwrite an input",
+                        out.display(),
+                        candidate.display(),
+                        input.display()
+                    );
+                }
+            }
+        }
+        let meta = std::fs::metadata(out).ok();
+        let direct = match &meta {
+            Some(m) if m.is_dir() => bail!("--out {} is a directory", out.display()),
+            Some(m) => !m.file_type().is_file(),
+            None => false,
+        };
+        let (path, partial) = if direct {
+            (out.to_path_buf(), None)
+        } else {
+            (partial.clone(), Some(partial))
+        };
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create(!direct)
+            .truncate(!direct)
+            .open(&path)
+            .with_context(|| format!("cannot write {}", path.display()))?;
+        Ok(Self {
+            out: out.to_path_buf(),
+            partial,
+            w: std::io::BufWriter::new(file),
+            line: String::new(),
+            rows: 0,
+        })
+    }
+
+    fn writing(&self) -> &Path {
+        self.partial.as_deref().unwrap_or(&self.out)
+    }
+
+    fn write(&mut self, bytes: &[u8]) -> Result<()> {
+        use std::io::Write as _;
+        let path = self.writing().display().to_string();
+        self.w
+            .write_all(bytes)
+            .with_context(|| format!("writing {path}"))
+    }
+
+    fn header(&mut self) -> Result<()> {
+        let h = sixdof::sim::outputs::csv_header();
+        self.write(h.as_bytes())
+    }
+
+    fn row(&mut self, o: &sixdof::sim::outputs::Outputs) -> Result<()> {
+        let mut line = std::mem::take(&mut self.line);
+        sixdof::sim::outputs::csv_line(o, &mut line);
+        let r = self.write(line.as_bytes());
+        self.line = line;
+        self.rows += 1;
+        r
+    }
+
+    /// Flushes, syncs and renames `OUT.partial` to `OUT`: the rows written.
+    fn commit(self) -> Result<u64> {
+        let path = self.writing().to_path_buf();
+        let file = self
+            .w
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .with_context(|| format!("writing {}", path.display()))?;
+        if let Some(partial) = &self.partial {
+            file.sync_all()
+                .with_context(|| format!("writing {}", path.display()))?;
+            std::fs::rename(partial, &self.out).with_context(|| {
+                format!(
+                    "cannot rename {} to {}",
+                    partial.display(),
+                    self.out.display()
+                )
+            })?;
+        }
+        Ok(self.rows)
+    }
+
+    /// After a failure: flushes what was written (best effort) and says where it is.
+    fn abandon(mut self) -> String {
+        use std::io::Write as _;
+        let flushed = self.w.flush().is_ok();
+        let rows = self.rows;
+        match (&self.partial, flushed) {
+            (Some(p), true) => format!(
+                "{rows} row(s) done kept in {} ({} not written)",
+                p.display(),
+                self.out.display()
+            ),
+            (Some(p), false) => format!(
+                "the {rows} row(s) done could not all be written to {} ({} not written)",
+                p.display(),
+                self.out.display()
+            ),
+            (None, _) => format!("{rows} row(s) written to {}", self.out.display()),
+        }
+    }
+}
+
+/// Keeps the rows of a run that a `--compare` file has a time for (the comparison needs no
+/// others, so memory follows the reference, not the run).
+struct CompareRows {
+    times: Option<Vec<f64>>,
+    rows: Vec<sixdof::sim::outputs::Outputs>,
+}
+
+impl CompareRows {
+    fn new(reference: Option<&sixdof::reference::refdata::RefRows>) -> Self {
+        let times = reference.and_then(|r| {
+            let j = r.names.iter().position(|n| n == "time")?;
+            let mut t: Vec<f64> = r.rows.iter().map(|row| row[j]).collect();
+            t.sort_by(f64::total_cmp);
+            Some(t)
+        });
+        Self {
+            times: reference.map(|_| times.unwrap_or_default()),
+            rows: Vec::new(),
+        }
+    }
+
+    fn offer(&mut self, o: &sixdof::sim::outputs::Outputs) {
+        let Some(times) = &self.times else { return };
+        let tol = 1e-6 * o.time_s.abs().max(1.0);
+        let i = times.partition_point(|t| *t < o.time_s - tol);
+        if times.get(i).is_some_and(|t| (t - o.time_s).abs() <= tol) {
+            self.rows.push(*o);
+        }
+    }
+}
+
+fn run(args: RunArgs, data: &DataDir, signals: Signals) -> Result<()> {
+    let stop = signals.stop;
     let mut sc = load_scenario(&args.case, &args.scenario)?;
     if let Some(h) = args.step {
         sc.integrator.step_s = h;
@@ -134,11 +327,24 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
         sc.run.duration_s = d;
     }
     sc.validate()?;
-    // Open the output first: an unwritable path fails before an 8-hour run, not after it.
-    let file = std::fs::File::create(&args.out)
-        .with_context(|| format!("cannot write {}", args.out.display()))?;
-    let w = std::io::BufWriter::new(file);
-    // Read the comparison file before the run, too.
+    // Every file the run reads: --out may be none of them.
+    let mut inputs: Vec<(&str, PathBuf)> = Vec::new();
+    if let Some(p) = &args.scenario {
+        inputs.push(("scenario file", p.clone()));
+    }
+    if let Some(p) = &args.compare {
+        inputs.push(("comparison file", p.clone()));
+    }
+    if let Some(p) = &args.fmu {
+        inputs.push(("FMU", p.clone()));
+    }
+    if sc.gravity.model == scenario::GravityModelKind::SphericalHarmonics {
+        inputs.push(("gravity field", data.file(&sc.gravity.field)));
+    }
+    if sc.third_body.sun || sc.third_body.moon {
+        inputs.push(("ephemeris", data.file(&sc.third_body.ephemeris)));
+    }
+    // Read the comparison file before the run.
     let reference = match &args.compare {
         Some(p) => Some(
             // The error names the file already (and its cause once).
@@ -147,35 +353,86 @@ fn run(args: RunArgs, data: &DataDir) -> Result<()> {
         ),
         None => None,
     };
-    if let Some(fmu) = &args.fmu {
-        let rows = run_through_fmu(&args, fmu, w)?;
-        return compare_with(&args, reference.as_ref(), &rows);
-    }
     if sc.constants_only && reference.is_some() {
         bail!(
             "--compare: case '{}' logs constants only; it has no output rows to compare",
             sc.name
         );
     }
-    if sc.constants_only {
-        sixdof::verify::write_constants_csv(w, &sc)
+    if sc.constants_only && args.fmu.is_none() {
+        let mut out = OutFile::create(&args.out, &inputs)?;
+        let mut buf = Vec::new();
+        sixdof::verify::write_constants_csv(&mut buf, &sc)
             .with_context(|| format!("writing {}", args.out.display()))?;
+        out.write(&buf)?;
+        out.commit()?;
         return Ok(());
     }
-    let mut sim = Simulation::new(&sc, data)?;
-    let pb = progress_bar(sc.run.duration_s, args.quiet);
+    if args.fmu.is_some() && args.integrator.is_some() {
+        bail!("--integrator cannot be combined with --fmu (the FMU has no integrator parameter)");
+    }
+    // The simulation is built before the output is opened: a scenario that cannot run leaves
+    // no file behind. The output is opened before the run: an unwritable path fails at once.
+    let mut sim = match &args.fmu {
+        None => {
+            let mut sim = Simulation::new(&sc, data)?;
+            sim.set_interrupt(Arc::clone(&stop));
+            Some(sim)
+        }
+        Some(_) => None,
+    };
+    let mut out = OutFile::create(&args.out, &inputs)?;
+    out.header()?;
+    let mut kept = CompareRows::new(reference.as_ref());
+    let pb = progress_bar(sc.run.duration_s, args.quiet || args.fmu.is_some());
     pb.set_prefix(format!("case {}", sc.name));
-    let rows = sim.run(|t| pb.set_position(t as u64))?;
+    let mut sink = |o: &sixdof::sim::outputs::Outputs| -> Result<()> {
+        out.row(o)?;
+        kept.offer(o);
+        pb.set_position(o.time_s as u64);
+        if stop.load(Ordering::Relaxed) {
+            bail!("interrupted");
+        }
+        Ok(())
+    };
+    let result = match (&mut sim, &args.fmu) {
+        (Some(sim), _) => sim.run_streaming(|o| sink(o)),
+        (None, Some(fmu)) => run_through_fmu(&args, fmu, &mut sink),
+        (None, None) => unreachable!("a simulation or an FMU"),
+    };
+    drop(sink);
     pb.finish_and_clear();
-    for w in sim.warnings() {
-        eprintln!("sixdof: warning: case {}: {w}", sc.name);
+    if let Some(sim) = &sim {
+        for w in sim.warnings() {
+            eprintln!("sixdof: warning: case {}: {w}", sc.name);
+        }
     }
-    sixdof::sim::outputs::write_csv(w, &rows)
-        .with_context(|| format!("writing {}", args.out.display()))?;
+    if let Err(e) = result {
+        let kept_msg = out.abandon();
+        if stop.load(Ordering::Relaxed) {
+            let signal = signals.which.load(Ordering::Relaxed);
+            let name = match signal {
+                2 => "SIGINT",
+                15 => "SIGTERM",
+                _ => "a signal",
+            };
+            eprintln!("sixdof: interrupted by {name}: {kept_msg}");
+            std::process::exit(128 + if signal == 0 { 2 } else { signal as i32 });
+        }
+        return Err(e.context(kept_msg));
+    }
+    let rows = out.commit()?;
     if !args.quiet {
-        eprintln!("wrote {} rows to {}", rows.len(), args.out.display());
+        match &args.fmu {
+            Some(f) => eprintln!(
+                "wrote {rows} rows to {} (through {})",
+                args.out.display(),
+                f.display()
+            ),
+            None => eprintln!("wrote {rows} rows to {}", args.out.display()),
+        }
     }
-    compare_with(&args, reference.as_ref(), &rows)
+    compare_with(&args, reference.as_ref(), &kept.rows)
 }
 
 /// `run --compare FILE`: max errors per column group against the reference CSV.
@@ -199,16 +456,14 @@ fn compare_with(
     Ok(())
 }
 
-/// `run --fmu`: the case or scenario file through the packaged FMU with the Rust master.
+/// `run --fmu`: the case or scenario file through the packaged FMU with the Rust master, each
+/// row handed to `sink` as it is read.
 fn run_through_fmu(
     args: &RunArgs,
     fmu: &std::path::Path,
-    w: impl std::io::Write,
-) -> Result<Vec<sixdof::sim::outputs::Outputs>> {
-    use sixdof::fmi2::master::{run_case_through_fmu, FmuRunOptions, ScenarioSource};
-    if args.integrator.is_some() {
-        bail!("--integrator cannot be combined with --fmu (the FMU has no integrator parameter)");
-    }
+    sink: &mut dyn FnMut(&sixdof::sim::outputs::Outputs) -> Result<()>,
+) -> Result<()> {
+    use sixdof::fmi2::master::{run_case_with_fmu_streaming, Fmu, FmuRunOptions, ScenarioSource};
     let source = match (&args.case, &args.scenario) {
         (Some(c), _) => ScenarioSource::Case(c.clone()),
         (None, Some(p)) => ScenarioSource::File(p.clone()),
@@ -220,19 +475,9 @@ fn run_through_fmu(
         integration_step: args.step,
         duration: args.duration,
     };
-    let rows = run_case_through_fmu(fmu, &source, &opts)
-        .with_context(|| format!("running through the FMU {}", fmu.display()))?;
-    sixdof::sim::outputs::write_csv(w, &rows)
-        .with_context(|| format!("writing {}", args.out.display()))?;
-    if !args.quiet {
-        eprintln!(
-            "wrote {} rows to {} (through {})",
-            rows.len(),
-            args.out.display(),
-            fmu.display()
-        );
-    }
-    Ok(rows)
+    let loaded = Fmu::load(fmu)?;
+    run_case_with_fmu_streaming(&loaded, &source, &opts, sink)
+        .with_context(|| format!("running through the FMU {}", fmu.display()))
 }
 
 fn main() {
@@ -261,7 +506,7 @@ fn main() {
                 print!("{text}");
             })
             .map_err(anyhow::Error::from),
-        Command::Run(args) => run(args, &data),
+        Command::Run(args) => install_signal_handlers().and_then(|sig| run(args, &data, sig)),
         Command::Verify(args) => verify(args, &data),
     };
     if let Err(e) = result {

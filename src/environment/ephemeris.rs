@@ -189,10 +189,16 @@ impl Ephemeris {
     pub fn load(path: impl AsRef<Path>) -> Result<Ephemeris, EphemerisError> {
         let p = path.as_ref();
         let name = p.display().to_string();
-        let bytes = std::fs::read(p).map_err(|source| EphemerisError::Io {
-            path: name.clone(),
-            source,
-        })?;
+        // Regular files only, bounded: `/dev/zero` or a FIFO named in a scenario (or in an FMU
+        // state) must neither read forever nor block.
+        let bytes = crate::limits::read_regular_file(p, crate::limits::MAX_DATA_FILE_BYTES)
+            .map_err(|e| EphemerisError::Io {
+                path: name.clone(),
+                source: match e {
+                    crate::limits::ReadError::Io(io) => io,
+                    other => std::io::Error::other(other.to_string()),
+                },
+            })?;
         Self::from_bytes(&bytes, &name)
     }
 
@@ -299,7 +305,13 @@ impl Ephemeris {
                     b.n_sub
                 )));
             }
-            expected_off += 3 * b.n_coef * b.n_sub;
+            // Checked: a corrupt descriptor must be an error, not an overflow.
+            expected_off = 3usize
+                .checked_mul(b.n_coef)
+                .and_then(|x| x.checked_mul(b.n_sub))
+                .and_then(|x| x.checked_add(expected_off))
+                .filter(|x| *x <= u32::MAX as usize)
+                .ok_or_else(|| bad(format!("{label} descriptor n_sub {} too large", b.n_sub)))?;
         }
         if record_len != expected_off {
             return Err(bad(format!(
@@ -317,7 +329,11 @@ impl Ephemeris {
             }
         }
 
-        let expected_len = HEADER_LEN + n_records * record_len * 8;
+        let expected_len = n_records
+            .checked_mul(record_len)
+            .and_then(|x| x.checked_mul(8))
+            .and_then(|x| x.checked_add(HEADER_LEN))
+            .unwrap_or(usize::MAX);
         if bytes.len() < expected_len {
             return Err(EphemerisError::Truncated {
                 path: path.clone(),
@@ -745,6 +761,14 @@ mod tests {
         ));
         let io = Ephemeris::load("/nonexistent/de405.bin").unwrap_err();
         assert!(io.to_string().contains("/nonexistent/de405.bin"));
+        // A device is refused at once (it used to be read without limit).
+        let dev = Ephemeris::load("/dev/zero").unwrap_err().to_string();
+        assert!(dev.contains("not a regular file"), "{dev}");
+        // Descriptor and record counts that overflow the length arithmetic are errors.
+        let mut huge = bytes.clone();
+        huge[216..220].copy_from_slice(&u32::MAX.to_le_bytes());
+        huge[228..232].copy_from_slice(&u32::MAX.to_le_bytes());
+        assert!(Ephemeris::from_bytes(&huge, "huge.bin").is_err());
     }
 
     /// CSV rows: t_tdb_j2000_s, sun x y z (m), moon x y z (m), sun vx vy vz, moon vx vy vz (m/s).

@@ -126,8 +126,8 @@ pub fn write_csv(path: &Path, rows: &[ClosedLoopRow]) -> Result<()> {
 
 /// Reads a CSV of [`write_csv`]'s layout (also what `scripts/closed_loop_fmpy.py` writes).
 pub fn read_csv(path: &Path) -> Result<Vec<ClosedLoopRow>> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text = crate::limits::read_regular_text(path, crate::limits::MAX_DATA_FILE_BYTES)
+        .with_context(|| format!("cannot read {}", path.display()))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or("").split(',').collect();
     if header != csv_header() {

@@ -343,6 +343,22 @@ pub fn run_case_with_fmu(
     source: &ScenarioSource,
     opts: &FmuRunOptions,
 ) -> Result<Vec<Outputs>> {
+    let mut rows = Vec::new();
+    run_case_with_fmu_streaming(fmu, source, opts, &mut |o| {
+        rows.push(*o);
+        Ok(())
+    })?;
+    Ok(rows)
+}
+
+/// [`run_case_with_fmu`] handing each row to `sink` as soon as it is read (rows are not
+/// kept); a sink error stops the run and is returned.
+pub fn run_case_with_fmu_streaming(
+    fmu: &Fmu,
+    source: &ScenarioSource,
+    opts: &FmuRunOptions,
+    sink: &mut dyn FnMut(&Outputs) -> Result<()>,
+) -> Result<()> {
     let mut sc = source.load()?;
     if let Some(h) = opts.integration_step {
         sc.integrator.step_s = h;
@@ -379,7 +395,14 @@ pub fn run_case_with_fmu(
     )?;
 
     // Communication points: k·comm up to the duration, then the duration itself.
-    let n_full = (dur / comm + 1e-9).floor() as u64;
+    let n_points = dur / comm;
+    if !(comm.is_finite() && comm > 0.0) || n_points > crate::limits::MAX_STEPS_PER_RUN as f64 {
+        bail!(
+            "communication step {comm} s: need a finite step > 0 and at most {:.0e} communication points per run, got {n_points:.3e}",
+            crate::limits::MAX_STEPS_PER_RUN
+        );
+    }
+    let n_full = (n_points + 1e-9).floor() as u64;
     let mut points: Vec<(f64, bool)> = (0..=n_full)
         .map(|k| {
             // Row times as the library computes them (j·dt).
@@ -394,7 +417,6 @@ pub fn run_case_with_fmu(
         points.push((dur, true));
     }
     // Rows: the output grid, and the final time if it is off the grid (as the library).
-    let mut rows = Vec::with_capacity((dur / dt) as usize + 2);
     let mut values = vec![0.0; out_vrs.len()];
     for (i, (t, on_grid)) in points.iter().enumerate() {
         if opts.loads_through_inputs {
@@ -408,7 +430,7 @@ pub fn run_case_with_fmu(
                 "fmi2GetReal(outputs)",
                 &name,
             )?;
-            rows.push(outputs_from_values(*t, &values));
+            sink(&outputs_from_values(*t, &values))?;
         }
         if let Some((t_next, _)) = points.get(i + 1) {
             check(
@@ -421,7 +443,7 @@ pub fn run_case_with_fmu(
     check(Common::terminate(&mut inst), "fmi2Terminate", &name)?;
     drop(inst);
     let _ = take_messages(&name);
-    Ok(rows)
+    Ok(())
 }
 
 #[cfg(test)]

@@ -19,6 +19,8 @@ pub enum RefDataError {
     },
     #[error("{path}: no column named '{0}'", path = .1)]
     MissingColumn(String, String),
+    #[error("{path}: cannot read: {message}")]
+    Read { path: String, message: String },
 }
 
 /// Rows of a reference CSV file.
@@ -32,13 +34,15 @@ pub struct RefRows {
 impl RefRows {
     pub fn load(path: &Path) -> Result<Self, RefDataError> {
         let p = path.display().to_string();
+        // Regular files only, bounded (a comparison file of /dev/zero must not read forever).
+        let bytes = crate::limits::read_regular_file(path, crate::limits::MAX_DATA_FILE_BYTES)
+            .map_err(|e| RefDataError::Read {
+                path: p.clone(),
+                message: e.to_string(),
+            })?;
         let mut rdr = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
-            .from_path(path)
-            .map_err(|e| RefDataError::Csv {
-                path: p.clone(),
-                source: e,
-            })?;
+            .from_reader(&bytes[..]);
         let names: Vec<String> = rdr
             .headers()
             .map_err(|e| RefDataError::Csv {

@@ -232,22 +232,35 @@ pub static COLUMNS: &[Column] = &[
 ];
 
 /// Writes rows as CSV with the column table's header. Values use Rust's shortest round-trip
-/// formatting, so a CSV read back gives the same f64 bit for bit.
+/// formatting, so a CSV read back gives the same f64 bit for bit. Every write is checked and
+/// the writer is flushed at the end (a full disk is an error, not a truncated file).
 pub fn write_csv<W: Write>(mut w: W, rows: &[Outputs]) -> std::io::Result<()> {
-    let header: Vec<&str> = COLUMNS.iter().map(|c| c.name).collect();
-    writeln!(w, "{}", header.join(","))?;
+    w.write_all(csv_header().as_bytes())?;
     let mut line = String::with_capacity(1024);
     for o in rows {
-        line.clear();
-        for (i, c) in COLUMNS.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            line.push_str(&format!("{:?}", (c.get)(o)));
-        }
-        writeln!(w, "{line}")?;
+        csv_line(o, &mut line);
+        w.write_all(line.as_bytes())?;
     }
-    Ok(())
+    w.flush()
+}
+
+/// The CSV header line (with its line break).
+pub fn csv_header() -> String {
+    let header: Vec<&str> = COLUMNS.iter().map(|c| c.name).collect();
+    format!("{}\n", header.join(","))
+}
+
+/// One CSV row (with its line break) into `line` (cleared first).
+pub fn csv_line(o: &Outputs, line: &mut String) {
+    use std::fmt::Write as _;
+    line.clear();
+    for (i, c) in COLUMNS.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        write!(line, "{:?}", (c.get)(o)).expect("writing to a String");
+    }
+    line.push('\n');
 }
 
 #[cfg(test)]
@@ -272,6 +285,17 @@ mod tests {
         names.sort();
         names.dedup();
         assert_eq!(names.len(), COLUMNS.len());
+    }
+
+    #[test]
+    fn a_write_error_is_reported_not_dropped() {
+        // /dev/full fails every write with ENOSPC; the buffered rows fail at the flush.
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let e = write_csv(std::io::BufWriter::new(f), &[Outputs::default(); 3]).unwrap_err();
+        assert_eq!(e.raw_os_error(), Some(28), "{e}");
     }
 
     #[test]
