@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="GncController" guid="{49d5a294-a043-dc03-8e5a-e39bc06b5afa}" description="Example GN&amp;C flight software: LVLH-hold attitude controller (quaternion-feedback PD with rate damping, gyroscopic feed-forward, actuator saturation) for SixDof.fmu" version="0.1.0" generationTool="gnc-controller 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="GncController" guid="{15ba1e3c-8218-50c9-1b68-e01d14d6ae9e}" description="Example GN&amp;C flight software: LVLH-hold attitude controller (quaternion-feedback PD with rate damping, gyroscopic feed-forward, actuator saturation) for SixDof.fmu" version="0.1.0" generationTool="gnc-controller 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="GncController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -134,6 +134,9 @@
     <ScalarVariable name="saturated" valueReference="1007" description="Whether a torque axis is clamped at the limit" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
+    <ScalarVariable name="measurementsValid" valueReference="1008" description="Whether the inputs define a command (unit quaternion; position and velocity finite, non-zero, not parallel). When false the torque is 0, pointingError_deg and rateErrorBody_* are NaN and fmi2DoStep returns fmi2Warning saying why" causality="output" variability="discrete" initial="calculated">
+      <Boolean/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -145,6 +148,7 @@
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
+      <Unknown index="33"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="25"/>
@@ -155,6 +159,7 @@
       <Unknown index="30"/>
       <Unknown index="31"/>
       <Unknown index="32"/>
+      <Unknown index="33"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

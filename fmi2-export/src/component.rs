@@ -98,8 +98,16 @@ pub trait Model: Clone + Serialize + DeserializeOwned + Send + 'static {
     fn inputs_changed(&mut self) {}
     /// Checks the parameters at the end of initialization (the error names the parameter).
     fn check_parameters(&self) -> Result<(), String>;
-    /// Advances from `t` by `h` with the inputs held.
-    fn do_step(&mut self, t: f64, h: f64) -> Result<(), String>;
+    /// Advances from `t` by `h` with the inputs held. `Ok(Some(message))`: done, with a
+    /// warning (logged, the call returns fmi2Warning).
+    fn do_step(&mut self, t: f64, h: f64) -> Result<Option<String>, String>;
+    /// Format version of the model's serialized state (bump when its layout changes).
+    const STATE_VERSION: u32 = 1;
+    /// Checks a deserialized model for values the model could never have reached (the error
+    /// names the value); derived quantities are recomputed from the inputs afterwards.
+    fn check_restored(&self) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// The `<ModelVariables>` of a model and the 1-based indices of its outputs.
@@ -452,11 +460,18 @@ impl<M: Model> Fmi2Instance for Component<M> {
                 "{f}: currentCommunicationPoint {ccp} s is not the current time {now} s of the FMU"
             )));
         }
-        self.model
+        let warning = self
+            .model
             .do_step(ccp, h)
             .map_err(|e| Failure::error(format!("{f}: step from {ccp} s failed: {e}")))?;
         self.time = ccp + h;
-        Ok(Status::Ok)
+        match warning {
+            Some(w) => {
+                Fmi2Instance::log(self, Status::Warning, &format!("{f}: {w}"));
+                Ok(Status::Warning)
+            }
+            None => Ok(Status::Ok),
+        }
     }
 
     fn get_status(&self, fname: &str, kind: u32) -> CallResult<Status> {
@@ -516,21 +531,51 @@ impl<M: Model> Fmi2Instance for Component<M> {
     }
 
     fn serialize_state(st: &Self::State) -> Vec<u8> {
-        serde_json::to_vec(st).expect("FMU state serialises")
+        let json = serde_json::to_vec(st).expect("FMU state serialises");
+        crate::state::seal(M::guid(), M::STATE_VERSION, &json)
     }
 
     fn deserialize_state(&self, bytes: &[u8]) -> CallResult<Self::State> {
         let f = "fmi2DeSerializeFMUstate";
         require_phase(f, self.phase, &STATE_PHASES)?;
-        let st: Self::State = serde_json::from_slice(bytes)
-            .map_err(|e| Failure::error(format!("{f}: not a serialized state of this FMU: {e}")))?;
+        let bad =
+            |e: String| Failure::error(format!("{f}: not a serialized state of this FMU: {e}"));
+        let payload = crate::state::open(bytes, M::guid(), M::STATE_VERSION).map_err(bad)?;
+        let mut st: Self::State =
+            serde_json::from_slice(payload).map_err(|e| bad(e.to_string()))?;
         if st.guid != M::guid() {
-            return Err(Failure::error(format!(
-                "{f}: the state was serialized by an FMU with GUID {}, this one is {}",
-                st.guid,
-                M::guid()
+            return Err(bad(format!("its payload names the GUID {}", st.guid)));
+        }
+        // Only states this FMU could have been in.
+        let times_ok = st.start_time.is_finite()
+            && st.time.is_finite()
+            && st.time >= st.start_time
+            && st
+                .stop_time
+                .is_none_or(|s| s.is_finite() && s >= st.start_time);
+        if !times_ok {
+            return Err(bad(format!(
+                "inconsistent times (start {}, stop {:?}, current {})",
+                st.start_time, st.stop_time, st.time
             )));
         }
+        if st.phase == Phase::Fatal {
+            return Err(bad("a state in phase Fatal cannot be restored".into()));
+        }
+        if matches!(st.phase, Phase::Instantiated | Phase::InitializationMode)
+            && st.time != st.start_time
+        {
+            return Err(bad(format!(
+                "phase {:?} at time {} after the start {}",
+                st.phase, st.time, st.start_time
+            )));
+        }
+        st.model.check_restored().map_err(bad)?;
+        if !matches!(st.phase, Phase::Instantiated | Phase::InitializationMode) {
+            st.model.check_parameters().map_err(bad)?;
+        }
+        // Derived outputs follow from the restored inputs, never from the bytes.
+        st.model.inputs_changed();
         Ok(st)
     }
 }

@@ -16,6 +16,7 @@
 //!   `fmi2SetupExperiment` checks, value-reference dispatch with causality/variability rules,
 //!   communication-point checks, status queries and FMU state get/set/serialize.
 //! * [`xml`]: the `modelDescription.xml` writer (quick-xml + serde) and the content-hash GUID.
+//! * [`state`]: the envelope of serialized FMU states (format version, GUID, checksum).
 //!
 //! Every instance owns all of its state (no mutable globals), so a process may hold many
 //! instances and drive them from several threads (each from one thread at a time, as FMI
@@ -23,6 +24,7 @@
 
 pub mod component;
 pub mod ffi;
+pub mod state;
 pub mod xml;
 
 pub use ffi::resource_uri_to_path;

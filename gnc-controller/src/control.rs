@@ -93,6 +93,61 @@ pub struct Command {
     pub rate_error: V3,
     /// Whether an axis was clamped.
     pub saturated: bool,
+    /// Whether the measurements define a command ([`check_measurements`]); when false the
+    /// torque is zero and the pointing and rate errors are NaN (undefined, never "on target").
+    pub valid: bool,
+}
+
+/// Tolerance on the quaternion norm: the dynamics' output is unit to rounding.
+pub const QUATERNION_NORM_TOLERANCE: f64 = 1e-6;
+/// Smallest sine of the angle between position and velocity that defines the LVLH frame.
+pub const MIN_ORBIT_PLANE_SINE: f64 = 1e-9;
+
+/// Checks that the measurements define an attitude and an LVLH frame: a finite unit
+/// quaternion (within [`QUATERNION_NORM_TOLERANCE`]) and finite, non-zero, non-parallel
+/// position and velocity. The error says which input is degenerate.
+pub fn check_measurements(m: &Measurements) -> Result<(), String> {
+    let qn = (m.q[0] * m.q[0] + m.q[1] * m.q[1] + m.q[2] * m.q[2] + m.q[3] * m.q[3]).sqrt();
+    if !((qn - 1.0).abs() <= QUATERNION_NORM_TOLERANCE) {
+        return Err(format!(
+            "q_eiToBody_s/x/y/z has norm {qn}, not 1: no attitude"
+        ));
+    }
+    if !m.w.iter().all(|x| x.is_finite()) {
+        return Err("bodyAngularVelocityWrtEi_rad_s_* is not finite".into());
+    }
+    let (rn, vn) = (norm(&m.r), norm(&m.v));
+    if !(rn.is_finite() && vn.is_finite()) {
+        return Err("eiPosition_m_* or eiVelocity_m_s_* is not finite".into());
+    }
+    if rn == 0.0 {
+        return Err("eiPosition_m_* is zero: no LVLH frame".into());
+    }
+    let hn = norm(&cross(&m.r, &m.v));
+    if !(hn > MIN_ORBIT_PLANE_SINE * rn * vn) {
+        return Err(format!(
+            "eiPosition_m_* and eiVelocity_m_s_* are parallel or the velocity is zero (|r × v| = {hn} m²/s): no orbit plane, no LVLH frame"
+        ));
+    }
+    Ok(())
+}
+
+/// [`control`] when [`check_measurements`] accepts the measurements; otherwise the reason and
+/// the safe command: zero torque, NaN errors, `valid = false`.
+pub fn control_checked(g: &Gains, m: &Measurements) -> (Command, Option<String>) {
+    match check_measurements(m) {
+        Ok(()) => (control(g, m), None),
+        Err(reason) => (
+            Command {
+                torque: [0.0; 3],
+                pointing_error_deg: f64::NAN,
+                rate_error: [f64::NAN; 3],
+                saturated: false,
+                valid: false,
+            },
+            Some(reason),
+        ),
+    }
 }
 
 fn cross(a: &V3, b: &V3) -> V3 {
@@ -261,12 +316,56 @@ pub fn control(g: &Gains, m: &Measurements) -> Command {
         pointing_error_deg: error_angle_deg(&qe),
         rate_error: we,
         saturated,
+        valid: true,
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn degenerate_measurements_are_never_on_target() {
+        let good = at_target();
+        assert!(control_checked(&Gains::station(), &good).1.is_none());
+        let cases: [(&str, Measurements); 4] = [
+            (
+                "norm 0",
+                Measurements {
+                    q: [0.0; 4],
+                    ..good
+                },
+            ),
+            (
+                "is zero",
+                Measurements {
+                    r: [0.0; 3],
+                    ..good
+                },
+            ),
+            (
+                "parallel",
+                Measurements {
+                    v: [good.r[0] * 1e-3, good.r[1] * 1e-3, good.r[2] * 1e-3],
+                    ..good
+                },
+            ),
+            (
+                "norm 2",
+                Measurements {
+                    q: [2.0, 0.0, 0.0, 0.0],
+                    ..good
+                },
+            ),
+        ];
+        for (want, m) in cases {
+            // The unchecked law called "zero error" on these.
+            let (c, why) = control_checked(&Gains::station(), &m);
+            let why = why.unwrap_or_else(|| panic!("{want}: accepted"));
+            assert!(why.contains(want), "{why}");
+            assert!(!c.valid && c.pointing_error_deg.is_nan() && c.torque == [0.0; 3]);
+        }
+    }
 
     /// A circular-orbit state: r along J2000 X, v along Y.
     fn orbit() -> (V3, V3) {

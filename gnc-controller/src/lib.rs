@@ -18,7 +18,7 @@
 
 pub mod control;
 
-use control::{control, Command, Gains, Measurements};
+use control::{control_checked, Command, Gains, Measurements};
 use fmi2_export::component::{model_variables, Causality, Model, Start, VarSpec};
 use fmi2_export::xml;
 use serde::{Deserialize, Serialize};
@@ -42,6 +42,7 @@ pub const VR_OUTPUT_BASE: u32 = 1000;
 pub const VR_POINTING_ERROR: u32 = 1003;
 pub const VR_RATE_ERROR_BASE: u32 = 1004;
 pub const VR_SATURATED: u32 = 1007;
+pub const VR_MEASUREMENTS_VALID: u32 = 1008;
 
 /// Input names in order: q (4), ω (3), r (3), v (3).
 pub const INPUT_NAMES: [&str; 13] = [
@@ -212,6 +213,13 @@ fn build_table() -> Vec<VarSpec> {
         "Whether a torque axis is clamped at the limit",
         Start::Boolean(false),
     ));
+    t.push(o(
+        VR_MEASUREMENTS_VALID,
+        "measurementsValid",
+        None,
+        "Whether the inputs define a command (unit quaternion; position and velocity finite, non-zero, not parallel). When false the torque is 0, pointingError_deg and rateErrorBody_* are NaN and fmi2DoStep returns fmi2Warning saying why",
+        Start::Boolean(false),
+    ));
     t
 }
 
@@ -228,11 +236,14 @@ pub struct Controller {
     pub gains: Gains,
     pub inputs: Measurements,
     pub command: Command,
+    /// Why the inputs define no command (recomputed from the inputs, not serialized).
+    #[serde(skip)]
+    pub invalid: Option<String>,
 }
 
 impl Controller {
     fn update(&mut self) {
-        self.command = control(&self.gains, &self.inputs);
+        (self.command, self.invalid) = control_checked(&self.gains, &self.inputs);
     }
 }
 
@@ -248,14 +259,17 @@ impl Model for Controller {
     }
     fn new() -> Self {
         // Position and velocity zero: no LVLH frame, no command until the inputs are set.
-        Self {
+        let mut c = Self {
             gains: Gains::station(),
             inputs: Measurements {
                 q: [1.0, 0.0, 0.0, 0.0],
                 ..Default::default()
             },
             command: Command::default(),
-        }
+            invalid: None,
+        };
+        c.update();
+        c
     }
     fn get_real(&self, vr: u32) -> f64 {
         let g = &self.gains;
@@ -316,6 +330,7 @@ impl Model for Controller {
             VR_SATURATE => self.gains.saturate,
             VR_FEED_FORWARD => self.gains.feed_forward,
             VR_SATURATED => self.command.saturated,
+            VR_MEASUREMENTS_VALID => self.command.valid,
             _ => unreachable!("boolean vr {vr} checked by the component"),
         }
     }
@@ -326,12 +341,28 @@ impl Model for Controller {
             _ => unreachable!("settable boolean vr {vr} checked by the component"),
         }
     }
-    /// The command follows the inputs (and gains) once they define an LVLH frame, computed from
-    /// the complete set a master wrote in one call.
+    /// The command follows the inputs (and gains), computed from the complete set a master
+    /// wrote in one call; inputs that define no command give the safe command (zero torque,
+    /// NaN errors, `measurementsValid` false).
     fn inputs_changed(&mut self) {
-        if self.inputs_define_lvlh() {
-            self.update();
+        self.update();
+    }
+    const STATE_VERSION: u32 = 2;
+    fn check_restored(&self) -> Result<(), String> {
+        let g = &self.gains;
+        let i = &self.inputs;
+        let finite = [g.kp, g.kd, g.torque_limit]
+            .iter()
+            .chain(g.inertia.iter().flatten())
+            .chain(i.q.iter().chain(&i.w).chain(&i.r).chain(&i.v))
+            .all(|x| x.is_finite());
+        if !finite {
+            return Err("a gain, inertia or input is not finite".into());
         }
+        if (0..3).any(|r| (0..3).any(|c| g.inertia[r][c] != g.inertia[c][r])) {
+            return Err("the inertia is not symmetric".into());
+        }
+        Ok(())
     }
     fn check_parameters(&self) -> Result<(), String> {
         let g = &self.gains;
@@ -349,24 +380,13 @@ impl Model for Controller {
         }
         Ok(())
     }
-    fn do_step(&mut self, _t: f64, _h: f64) -> Result<(), String> {
-        // The command is a function of the inputs, computed when they are set. Until
-        // eiPosition_m_* and eiVelocity_m_s_* define an orbit (they are zero before they are
-        // connected) there is no LVLH frame and the command stays zero.
-        Ok(())
-    }
-}
-
-impl Controller {
-    /// Whether r and v span an orbit plane (the LVLH frame exists).
-    fn inputs_define_lvlh(&self) -> bool {
-        let (r, v) = (&self.inputs.r, &self.inputs.v);
-        let h = [
-            r[1] * v[2] - r[2] * v[1],
-            r[2] * v[0] - r[0] * v[2],
-            r[0] * v[1] - r[1] * v[0],
-        ];
-        h.iter().any(|x| *x != 0.0) && r.iter().any(|x| *x != 0.0)
+    fn do_step(&mut self, _t: f64, _h: f64) -> Result<Option<String>, String> {
+        // The command is a function of the inputs, computed when they are set. Inputs that
+        // define no command (e.g. zero before they are connected) hold the safe command and
+        // say so: fmi2Warning with the reason, measurementsValid = false.
+        Ok(self.invalid.as_ref().map(|why| {
+            format!("the inputs define no command: {why}; torque 0 held, measurementsValid = false")
+        }))
     }
 }
 

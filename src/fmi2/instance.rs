@@ -81,6 +81,8 @@ pub struct FmuState {
 }
 
 const STATE_MAGIC: u64 = 0x5349_5844_4f46_5354; // "SIXDOFST"
+/// Format version of serialized states (2: the checksummed envelope of `fmi2_export::state`).
+pub const STATE_FORMAT_VERSION: u32 = 2;
 const INSTANCE_MAGIC: u64 = 0x5349_5844_4f46_494e; // "SIXDOFIN"
 
 pub struct Instance {
@@ -570,9 +572,13 @@ impl Instance {
         let failed = |e: crate::sim::simulation::SimError| {
             Failure::error(format!("{f}: step from {ccp} s failed: {e}"))
         };
+        use crate::limits::MAX_STEPS_PER_DO_STEP;
         if sim.is_adaptive() {
             let target = sim.time_s() + h;
-            return sim.advance_to(target).map(|_| Status::Ok).map_err(failed);
+            return sim
+                .advance_to_within(target, MAX_STEPS_PER_DO_STEP)
+                .map(|_| Status::Ok)
+                .map_err(failed);
         }
         // RK4. A communication step that is a multiple of the integration step, from a time
         // on the step grid, takes exactly that many steps (bit-identical to the library run).
@@ -581,6 +587,12 @@ impl Instance {
         // inputs are held over all of them.
         let step = sim.step_size();
         let n = h / step;
+        // Bounded work per call: fmi2DoStep(0, 1e9) would be 3.2e10 steps at 1/32 s.
+        if n > MAX_STEPS_PER_DO_STEP as f64 {
+            return Err(Failure::error(format!(
+                "{f}: communicationStepSize {h} s is {n:.3e} integration steps of {step} s, more than the limit of {MAX_STEPS_PER_DO_STEP:.0e} steps per fmi2DoStep (split it into shorter communication steps)"
+            )));
+        }
         let multiple = (n - n.round()).abs() <= 1e-9 * n.max(1.0) && n.round() >= 1.0;
         let t0 = sim.time_s();
         let on_grid = t0 == (t0 / step).round() * step;
@@ -667,10 +679,38 @@ impl Instance {
         })
     }
 
+    /// The scenario an instance is bound to once it has one (its parameters were set or it
+    /// left the instantiated state): a state of another scenario is refused there. A fresh or
+    /// reset instance takes any state of this FMU (restoring a run in a new process).
+    fn bound_selection(&self) -> Option<(&str, &str)> {
+        let fresh = self.phase == Phase::Instantiated && self.params == Params::default();
+        (!fresh).then_some((
+            self.params.case.as_str(),
+            self.params.scenario_file.as_str(),
+        ))
+    }
+
     pub fn set_state(&mut self, st: &FmuState) -> CallResult<Status> {
         let f = "fmi2SetFMUstate";
         self.require(f, &Self::STATE_PHASES)?;
         let s = &st.saved;
+        if let Some((case, file)) = self.bound_selection() {
+            let (sc, sf) = (s.params.case.as_str(), s.params.scenario_file.as_str());
+            if (case, file) != (sc, sf) {
+                let name = |c: &str, f: &str| {
+                    if f.is_empty() {
+                        format!("case '{c}'")
+                    } else {
+                        format!("scenarioFile '{f}'")
+                    }
+                };
+                return Err(Failure::error(format!(
+                    "{f}: the state belongs to {}, this instance runs {}: a state is set only into an instance of its own scenario (or a fresh one)",
+                    name(sc, sf),
+                    name(case, file)
+                )));
+            }
+        }
         let sim = match (&st.sim, &s.sim) {
             (Some(sim), _) => Some(sim.clone()),
             (None, Some((toml, snap))) => {
@@ -707,22 +747,105 @@ impl Instance {
             sim,
             ..st.saved.clone()
         };
-        serde_json::to_vec(&saved).expect("FMU state serialises")
+        let json = serde_json::to_vec(&saved).expect("FMU state serialises");
+        fmi2_export::state::seal(variables::guid(), STATE_FORMAT_VERSION, &json)
     }
 
+    /// Reads a serialized state: the envelope (format version, this FMU's GUID, checksum),
+    /// then the payload's consistency, rebuilding the simulation now so that a state which
+    /// could not be set fails here, naming what is wrong.
     pub fn deserialize_state(&self, bytes: &[u8]) -> CallResult<FmuState> {
         let f = "fmi2DeSerializeFMUstate";
         self.require(f, &Self::STATE_PHASES)?;
-        let saved: SavedState = serde_json::from_slice(bytes)
-            .map_err(|e| Failure::error(format!("{f}: not a serialized state of this FMU: {e}")))?;
+        let bad =
+            |e: String| Failure::error(format!("{f}: not a serialized state of this FMU: {e}"));
+        let payload = fmi2_export::state::open(bytes, variables::guid(), STATE_FORMAT_VERSION)
+            .map_err(bad)?;
+        let saved: SavedState = serde_json::from_slice(payload).map_err(|e| bad(e.to_string()))?;
         if saved.guid != variables::guid() {
-            return Err(Failure::error(format!(
-                "{f}: the state was serialized by an FMU with GUID {}, this one is {}",
-                saved.guid,
-                variables::guid()
-            )));
+            return Err(bad(format!("its payload names the GUID {}", saved.guid)));
         }
-        Ok(FmuState { saved, sim: None })
+        let sim = self.check_saved(&saved).map_err(bad)?;
+        Ok(FmuState {
+            saved: SavedState { sim: None, ..saved },
+            sim,
+        })
+    }
+
+    /// The consistency of a deserialized state: times, phase, parameters and inputs as the
+    /// setters would have accepted them, and a simulation rebuilt from its scenario whose
+    /// snapshot passes [`Simulation::restore`]'s checks, with the same inputs, and (for an
+    /// embedded case) exactly the scenario the parameters select.
+    fn check_saved(&self, s: &SavedState) -> Result<Option<Simulation>, String> {
+        let times_ok = s.start_time.is_finite()
+            && s.stop_time
+                .is_none_or(|t| t.is_finite() && t >= s.start_time);
+        if !times_ok {
+            return Err(format!(
+                "inconsistent experiment times (start {}, stop {:?})",
+                s.start_time, s.stop_time
+            ));
+        }
+        if !s.inputs.iter().all(|x| x.is_finite()) {
+            return Err("an input is not finite".into());
+        }
+        let p = &s.params;
+        if p.scenario_file.is_empty() {
+            scenario::case(&p.case).map_err(|e| format!("case: {e}"))?;
+        }
+        for (vr, val) in &p.overrides {
+            let v = variables::by_vr_any(*vr)
+                .filter(|v| v.causality == Causality::Parameter)
+                .ok_or_else(|| format!("override of value reference {vr}, not a parameter"))?;
+            let ok = match (v.access, val) {
+                (Access::Real { .. }, Value::Real(x)) => x.is_finite(),
+                (Access::Integer { .. }, Value::Integer(x)) => *x >= 0,
+                (Access::Boolean { .. }, Value::Boolean(_)) => true,
+                _ => false,
+            };
+            if !ok {
+                return Err(format!(
+                    "override {} = {val:?} is not a value it takes",
+                    v.name
+                ));
+            }
+        }
+        let stepping = matches!(
+            s.phase,
+            Phase::StepComplete | Phase::StepFailed | Phase::Terminated
+        );
+        match (s.phase, &s.sim) {
+            (Phase::Fatal, _) => return Err("a state in phase Fatal cannot be restored".into()),
+            (Phase::Instantiated, Some(_)) => {
+                return Err("an instantiated state has no simulation".into())
+            }
+            (_, None) if stepping => {
+                return Err(format!("phase {:?} without a simulation", s.phase))
+            }
+            _ => {}
+        }
+        let Some((toml, snap)) = &s.sim else {
+            return Ok(None);
+        };
+        let sc =
+            Scenario::from_toml(toml, "FMU state").map_err(|e| format!("its scenario: {e}"))?;
+        if p.scenario_file.is_empty() {
+            let selected = p.scenario().map_err(|e| format!("its parameters: {e}"))?;
+            if selected != sc {
+                return Err(format!(
+                    "its scenario is not the one its parameters select (case '{}' with its overrides)",
+                    p.case
+                ));
+            }
+        }
+        let mut sim = Simulation::new(&sc, &self.data_dir)
+            .map_err(|e| format!("cannot rebuild the simulation: {e}"))?;
+        sim.restore(snap)
+            .map_err(|e| format!("cannot restore the simulation: {e}"))?;
+        if snap.inputs[..] != s.inputs[..] {
+            return Err("the simulation's inputs differ from the instance's".into());
+        }
+        Ok(Some(sim))
     }
 }
 
