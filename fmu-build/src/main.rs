@@ -2,7 +2,8 @@
 //!
 //! Builds the cdylibs of the dynamics FMU and of the example controller
 //! (`cargo build --release --lib -p sixdof -p gnc-controller-fmu`) and writes
-//! `target/fmu/SixDof.fmu` and `target/fmu/GncController.fmu`. The model descriptions packaged
+//! `target/fmu/SixDof.fmu`, `target/fmu/GncController.fmu` and the closed loop of the two as the
+//! SSP package `target/fmu/ClosedLoop.ssp`. The model descriptions packaged
 //! are generated from the variable tables (`sixdof::fmi2::variables`, `gnc_controller`); the
 //! checked-in copies `modelDescription/modelDescription.xml` and
 //! `gnc-controller/modelDescription.xml` are compared with them (a warning here, a test
@@ -127,6 +128,13 @@ fn run() -> Result<()> {
         packaged?;
         println!("{}", out.display());
     }
+    let ssp = fmu_dir.join("ClosedLoop.ssp");
+    fmu_build::package_ssp(
+        &fmu_dir.join("SixDof.fmu"),
+        &fmu_dir.join("GncController.fmu"),
+        &ssp,
+    )?;
+    println!("{}", ssp.display());
     Ok(())
 }
 

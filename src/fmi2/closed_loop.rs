@@ -71,6 +71,22 @@ pub struct ClosedLoopOptions {
     pub log_interval: f64,
     /// Controller parameters by name (`kp_Nm_rad`, `saturate`, ...).
     pub controller_params: Vec<(String, ParamValue)>,
+    /// How the command reaches the dynamics.
+    pub coupling: Coupling,
+}
+
+/// The coupling of the two FMUs at a communication point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Coupling {
+    /// The command computed from the state at `t_k` acts over `[t_k, t_k+1]` (the controller
+    /// is stepped before the dynamics: this module's loop).
+    #[default]
+    Sequential,
+    /// Every FMU steps over `[t_k, t_k+1]` with the inputs transferred at the end of the
+    /// previous step, as a parallel (Jacobi) fixed-step master such as libcosim does: the
+    /// command of `t_k−1` acts over `[t_k, t_k+1]`; over the first step, the command of `t_0`
+    /// (transferred during initialization).
+    Jacobi,
 }
 
 impl Default for ClosedLoopOptions {
@@ -81,6 +97,7 @@ impl Default for ClosedLoopOptions {
             duration: None,
             log_interval: 1.0,
             controller_params: Vec::new(),
+            coupling: Coupling::Sequential,
         }
     }
 }
@@ -258,6 +275,8 @@ pub fn run_closed_loop(
     let mut meas = [0.0; 13];
     let mut cmd = [0.0; 4];
     let mut sat = [0];
+    // Jacobi: the torque the dynamics hold over the current step (None before the first).
+    let mut held: Option<[f64; 3]> = None;
     for k in 0..=n {
         let t = k as f64 * h;
         check(
@@ -289,18 +308,24 @@ pub fn run_closed_loop(
             "controller fmi2GetBoolean(saturated)",
             &cname,
         )?;
+        let command = [cmd[0], cmd[1], cmd[2]];
+        let applied = match opts.coupling {
+            Coupling::Sequential => command,
+            Coupling::Jacobi => held.unwrap_or(command),
+        };
+        held = Some(command);
         if k % stride == 0 || last {
             rows.push(ClosedLoopRow {
                 t,
                 measurements: meas,
-                torque_nm: [cmd[0], cmd[1], cmd[2]],
+                torque_nm: applied,
                 pointing_error_deg: cmd[3],
                 saturated: sat[0] != 0,
             });
         }
         if !last {
             check(
-                dynamics.set_real(&torque_in_vrs, &cmd[..3]),
+                dynamics.set_real(&torque_in_vrs, &applied),
                 "dynamics fmi2SetReal(torque)",
                 &dname,
             )?;

@@ -1,0 +1,7 @@
+#![no_main]
+//! libFuzzer target: `cargo +nightly fuzz run ephemeris` (harness in tests/fuzz_harness).
+
+#[path = "../../tests/fuzz_harness/mod.rs"]
+mod fuzz_harness;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| fuzz_harness::ephemeris(data));
