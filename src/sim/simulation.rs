@@ -1132,6 +1132,29 @@ mod tests {
     }
 
     #[test]
+    fn work_per_call_is_bounded_and_a_run_can_be_interrupted() {
+        let mut sc = crate::sim::scenario::case("2").unwrap();
+        let data = DataDir::default_for_cli();
+        let mut sim = Simulation::new(&sc, &data).unwrap();
+        let e = sim.advance_to_within(60.0, 100).unwrap_err();
+        assert!(matches!(e, SimError::StepLimit { limit: 100, .. }), "{e}");
+        assert_eq!(sim.time_s(), 0.0, "refused before the first step");
+        sc.integrator.kind = IntegratorKind::BulirschStoer;
+        let mut bs = Simulation::new(&sc, &data).unwrap();
+        let e = bs.advance_to_within(28_800.0, 3).unwrap_err();
+        assert!(
+            e.to_string().contains("more than 3 integration steps"),
+            "{e}"
+        );
+        let flag = Arc::new(std::sync::atomic::AtomicBool::new(false));
+        sim.set_interrupt(Arc::clone(&flag));
+        sim.advance_to(1.0).unwrap();
+        flag.store(true, std::sync::atomic::Ordering::Relaxed);
+        let e = sim.advance_to(2.0).unwrap_err();
+        assert!(matches!(e, SimError::Interrupted { t } if t == 1.0), "{e}");
+    }
+
+    #[test]
     fn unavailable_model_is_named() {
         let mut sc = crate::sim::scenario::case("2").unwrap();
         sc.earth.polar_motion = true;
