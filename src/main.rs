@@ -172,6 +172,18 @@ impl OutFile {
     /// Refuses an `--out` (or its `.partial`) that is one of the run's input files, by file
     /// identity (so links and `./` spellings count), before anything is written.
     fn create(out: &Path, inputs: &[(&str, PathBuf)]) -> Result<Self> {
+        // A symbolic link is followed, so the partial file lies beside the file it names
+        // (`/dev/stdout` redirected to a file must not become `/dev/stdout.partial`); a link
+        // that resolves to no path (a pipe) is written directly below.
+        let is_link = std::fs::symlink_metadata(out).is_ok_and(|m| m.file_type().is_symlink());
+        let resolved;
+        let out = match (is_link, is_link.then(|| std::fs::canonicalize(out))) {
+            (true, Some(Ok(p))) => {
+                resolved = p;
+                resolved.as_path()
+            }
+            _ => out,
+        };
         let partial = partial_path(out);
         for candidate in [out, partial.as_path()] {
             let Some(id) = file_id(candidate) else {
