@@ -412,7 +412,6 @@ fn run(args: RunArgs, data: &DataDir, signals: Signals) -> Result<()> {
         (None, Some(fmu)) => run_through_fmu(&args, fmu, &mut sink),
         (None, None) => unreachable!("a simulation or an FMU"),
     };
-    drop(sink);
     pb.finish_and_clear();
     if let Some(sim) = &sim {
         for w in sim.warnings() {

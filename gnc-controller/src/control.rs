@@ -108,7 +108,8 @@ pub const MIN_ORBIT_PLANE_SINE: f64 = 1e-9;
 /// position and velocity. The error says which input is degenerate.
 pub fn check_measurements(m: &Measurements) -> Result<(), String> {
     let qn = (m.q[0] * m.q[0] + m.q[1] * m.q[1] + m.q[2] * m.q[2] + m.q[3] * m.q[3]).sqrt();
-    if !((qn - 1.0).abs() <= QUATERNION_NORM_TOLERANCE) {
+    // NaN is refused too (the comparison is false).
+    if (qn - 1.0).abs() > QUATERNION_NORM_TOLERANCE || qn.is_nan() {
         return Err(format!(
             "q_eiToBody_s/x/y/z has norm {qn}, not 1: no attitude"
         ));
@@ -124,7 +125,7 @@ pub fn check_measurements(m: &Measurements) -> Result<(), String> {
         return Err("eiPosition_m_* is zero: no LVLH frame".into());
     }
     let hn = norm(&cross(&m.r, &m.v));
-    if !(hn > MIN_ORBIT_PLANE_SINE * rn * vn) {
+    if hn <= MIN_ORBIT_PLANE_SINE * rn * vn || hn.is_nan() {
         return Err(format!(
             "eiPosition_m_* and eiVelocity_m_s_* are parallel or the velocity is zero (|r × v| = {hn} m²/s): no orbit plane, no LVLH frame"
         ));

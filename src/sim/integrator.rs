@@ -134,7 +134,7 @@ impl BulirschStoer {
             let order = (2 * SEQ.len() - 1) as f64;
             big_h *= (0.94 * (0.65 / last_err).powf(1.0 / order)).clamp(0.05, 0.5);
             // NaN fails the comparison too.
-            if !(big_h > 1e-12) {
+            if big_h.is_nan() || big_h <= 1e-12 {
                 return Err(format!("Bulirsch–Stoer step size underflow at t = {t} s"));
             }
         }
