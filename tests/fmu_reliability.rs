@@ -183,6 +183,12 @@ fn a_state_of_another_case_is_refused_and_the_case_stays() {
         name,
         &["the state belongs to case '3B', this instance runs case '9D'"],
     );
+    // A fresh state (taken before anything was chosen) is every instance's start.
+    let mut start = fmu().instantiate("rel-start", false).unwrap();
+    let st0 = start.get_fmu_state().unwrap();
+    let fresh_bytes = start.serialize_fmu_state(&st0).unwrap();
+    let st = inst.deserialize_fmu_state(&fresh_bytes).unwrap();
+    inst.set_fmu_state(&st).ok().unwrap();
     // A fresh instance takes it (restoring a run in a new process).
     let mut fresh = fmu().instantiate("rel-fresh", false).unwrap();
     let st = fresh.deserialize_fmu_state(&donor).unwrap();

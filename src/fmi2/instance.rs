@@ -681,7 +681,8 @@ impl Instance {
 
     /// The scenario an instance is bound to once it has one (its parameters were set or it
     /// left the instantiated state): a state of another scenario is refused there. A fresh or
-    /// reset instance takes any state of this FMU (restoring a run in a new process).
+    /// reset instance takes any state of this FMU (restoring a run in a new process), and any
+    /// instance takes a fresh state (its own start).
     fn bound_selection(&self) -> Option<(&str, &str)> {
         let fresh = self.phase == Phase::Instantiated && self.params == Params::default();
         (!fresh).then_some((
@@ -694,7 +695,9 @@ impl Instance {
         let f = "fmi2SetFMUstate";
         self.require(f, &Self::STATE_PHASES)?;
         let s = &st.saved;
-        if let Some((case, file)) = self.bound_selection() {
+        // A fresh state (nothing chosen yet) returns any instance to its start.
+        let fresh_state = s.phase == Phase::Instantiated && s.params == Params::default();
+        if let (Some((case, file)), false) = (self.bound_selection(), fresh_state) {
             let (sc, sf) = (s.params.case.as_str(), s.params.scenario_file.as_str());
             if (case, file) != (sc, sf) {
                 let name = |c: &str, f: &str| {
