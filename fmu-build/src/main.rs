@@ -2,7 +2,8 @@
 //!
 //! Builds the cdylibs of the dynamics FMU and of the example controller with the `fmu-release`
 //! profile (stripped) — on x86-64 Linux against glibc 2.17 with cargo-zigbuild — checks them
-//! and writes `target/fmu/SixDof.fmu` and `target/fmu/GncController.fmu`. The model
+//! and writes `target/fmu/SixDof.fmu`, `target/fmu/GncController.fmu` and the closed loop
+//! of the two as the SSP package `target/fmu/ClosedLoop.ssp`. The model
 //! descriptions packaged are generated from the variable tables (`sixdof::fmi2::variables`,
 //! `gnc_controller`); the checked-in copies `modelDescription/modelDescription.xml` and
 //! `gnc-controller/modelDescription.xml` are compared with them (a warning here, a test
@@ -147,5 +148,12 @@ fn run() -> Result<()> {
             );
         }
     }
+    let ssp = opts.out_dir.join("ClosedLoop.ssp");
+    fmu_build::ssp::package_ssp(
+        &opts.out_dir.join("SixDof.fmu"),
+        &opts.out_dir.join("GncController.fmu"),
+        &ssp,
+    )?;
+    println!("{}", ssp.display());
     Ok(())
 }

@@ -240,7 +240,12 @@ pub static COLUMNS: &[Column] = &[
 ];
 
 /// Writes rows as CSV with the column table's header. Values use Rust's shortest round-trip
-/// formatting, so a CSV read back gives the same f64 bit for bit.
+/// formatting, so a CSV read back gives the same f64 bit for bit. Every write is checked and
+/// the writer is flushed at the end (a full disk is an error, not a truncated file).
+pub fn write_csv<W: Write>(w: W, rows: &[Outputs]) -> std::io::Result<()> {
+    write_csv_columns(w, rows, COLUMNS)
+}
+
 /// The columns of a Moon-centred run, with the NESC lunar check cases' names (MI: Moon-centred,
 /// J2000 axes). The position, velocity and acceleration are the same quantities as the `ei*`
 /// columns: the state's own inertial frame, whichever the central body.
@@ -379,31 +384,48 @@ pub fn n_all_columns() -> usize {
     COLUMNS.len() + LUNAR_COLUMNS.len()
 }
 
-/// The Earth columns' CSV ([`COLUMNS`]).
-pub fn write_csv<W: Write>(w: W, rows: &[Outputs]) -> std::io::Result<()> {
-    write_csv_columns(w, rows, COLUMNS)
-}
-
-/// CSV of `rows` with the given columns.
+/// CSV of `rows` with the given columns (checked writes, flushed).
 pub fn write_csv_columns<W: Write>(
     mut w: W,
     rows: &[Outputs],
     columns: &[Column],
 ) -> std::io::Result<()> {
-    let header: Vec<&str> = columns.iter().map(|c| c.name).collect();
-    writeln!(w, "{}", header.join(","))?;
+    w.write_all(csv_header_of(columns).as_bytes())?;
     let mut line = String::with_capacity(1024);
     for o in rows {
-        line.clear();
-        for (i, c) in columns.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            line.push_str(&format!("{:?}", (c.get)(o)));
-        }
-        writeln!(w, "{line}")?;
+        csv_line_of(o, columns, &mut line);
+        w.write_all(line.as_bytes())?;
     }
-    Ok(())
+    w.flush()
+}
+
+/// The Earth columns' CSV header line (with its line break).
+pub fn csv_header() -> String {
+    csv_header_of(COLUMNS)
+}
+
+/// The CSV header line of `columns` (with its line break).
+pub fn csv_header_of(columns: &[Column]) -> String {
+    let header: Vec<&str> = columns.iter().map(|c| c.name).collect();
+    format!("{}\n", header.join(","))
+}
+
+/// One CSV row of the Earth columns (with its line break) into `line` (cleared first).
+pub fn csv_line(o: &Outputs, line: &mut String) {
+    csv_line_of(o, COLUMNS, line)
+}
+
+/// One CSV row of `columns` (with its line break) into `line` (cleared first).
+pub fn csv_line_of(o: &Outputs, columns: &[Column], line: &mut String) {
+    use std::fmt::Write as _;
+    line.clear();
+    for (i, c) in columns.iter().enumerate() {
+        if i > 0 {
+            line.push(',');
+        }
+        write!(line, "{:?}", (c.get)(o)).expect("writing to a String");
+    }
+    line.push('\n');
 }
 
 #[cfg(test)]
@@ -440,6 +462,17 @@ mod tests {
                 assert_eq!((d.get)(&o), expect, "setting {} changed {}", c.name, d.name);
             }
         }
+    }
+
+    #[test]
+    fn a_write_error_is_reported_not_dropped() {
+        // /dev/full fails every write with ENOSPC; the buffered rows fail at the flush.
+        let f = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .unwrap();
+        let e = write_csv(std::io::BufWriter::new(f), &[Outputs::default(); 3]).unwrap_err();
+        assert_eq!(e.raw_os_error(), Some(28), "{e}");
     }
 
     #[test]
