@@ -218,3 +218,47 @@ fn kernels_through_the_fmu() {
     let m = format!("{e:#}");
     assert!(m.contains("2024-01-01 00:00:00.000 TDB"), "{m}");
 }
+
+/// The Moon as central body on SPICE kernels: CC08's 7 days with the Sun and Earth from the
+/// DE440 SPK excerpt and the Moon's principal axes from NAIF's DE421 lunar PA BPC, against
+/// the same case on the compact DE440 file and the DE421 libration angles (both runs with the
+/// reference GM set, since kernels carry no GM constants). The two data paths agree to
+/// 2.5e-5 m in the Earth's position and 1 ulp of ψ (9.1e-13 rad) in the PA frame
+/// (`tests/data/README.md`); the Earth's tidal acceleration then differs by at most
+/// GM·δr/d³ ≈ 4e14 · 2.5e-5 / (4e8)³ ≈ 2e-16 m/s² (measured over 7 days: 1.4e-6 m with the BPC,
+/// 2.6e-7 m with the SPK alone). 1e-5 m holds that with margin, while a PA frame 1e-6 rad off
+/// (the DE421-vs-DE440 estimate) moves CC08 by millimetres and fails it. Without a BPC in the
+/// list the PA frame falls back to the libration angles.
+#[test]
+fn cc08_on_de440_and_the_lunar_pa_kernel_equals_the_compact_path() {
+    let mut compact = scenario::case("CC08").unwrap();
+    compact.third_body.gm = ThirdBodyGm::Reference;
+    let mut on_kernels = compact.clone();
+    on_kernels.third_body.kernels = vec![
+        "de440_2024_2031.bsp".into(),
+        "moon_pa_de421_2024_2031.bpc".into(),
+    ];
+    let mut spk_only = compact.clone();
+    spk_only.third_body.kernels = vec!["de440_2024_2031.bsp".into()];
+    let a = run(&compact);
+    let quat_diff = |x: &[Outputs], y: &[Outputs]| {
+        x.iter()
+            .zip(y)
+            .flat_map(|(p, q)| {
+                (0..4).map(move |i| (p.q_j2000_to_body[i] - q.q_j2000_to_body[i]).abs())
+            })
+            .fold(0.0f64, f64::max)
+    };
+    for (name, sc) in [("SPK + BPC", &on_kernels), ("SPK only", &spk_only)] {
+        let b = run(sc);
+        let (dr, dv) = max_diff(&a, &b);
+        let dq = quat_diff(&a, &b);
+        eprintln!("CC08 {name} vs compact: |dr| {dr:.3e} m, |dv| {dv:.3e} m/s, |dq| {dq:.3e}");
+        assert!(
+            dr > 0.0 || name == "SPK only",
+            "{name}: the kernel path was not taken"
+        );
+        assert!(dr < 1e-5, "{name}: |dr| {dr} m");
+        assert!(dv < 1e-9, "{name}: |dv| {dv} m/s");
+    }
+}

@@ -11,7 +11,7 @@ use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::environment::moon_orientation::MoonOrientation;
-use crate::environment::spice::Kernels;
+use crate::environment::spice::{Kernels, SpiceError};
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
@@ -147,11 +147,20 @@ struct Models {
 /// The Moon-centred models.
 #[derive(Debug, Clone)]
 struct MoonCentral {
-    orientation: Arc<MoonOrientation>,
+    orientation: MoonPa,
     /// Extra PA rotation of the sensitivity study (`moon.orientation_offset_rad`), if any.
     offset: Option<Mat3>,
     earth: bool,
     gm_earth: f64,
+}
+
+/// Where the Moon's principal-axis frame comes from.
+#[derive(Debug, Clone)]
+enum MoonPa {
+    /// The DE421 libration angles (`moon.orientation`, the compact SXLIBR file).
+    Librations(Arc<MoonOrientation>),
+    /// A lunar PA binary PCK among the scenario's SPICE kernels (`third_body.kernels`).
+    Kernels,
 }
 
 /// Mean radius of the Moon (IAU), m: the altitude output of Moon-centred runs.
@@ -423,16 +432,35 @@ impl Simulation {
             _ => (JEOD_GM_SUN_M3_S2, JEOD_GM_MOON_M3_S2),
         };
         let moon_central = if moon_is_central {
-            let path = data.file(&sc.moon.orientation);
-            let o = MoonOrientation::load(&path).map_err(|e| data_err(e.to_string()))?;
-            o.check_covers(
+            let (t0, t1) = (
                 time.tdb_series_j2000_s(0.0),
                 time.tdb_series_j2000_s(sc.run.duration_s),
-            )
-            .map_err(|e| data_err(e.to_string()))?;
+            );
+            // A lunar PA kernel among the scenario's kernels is the orientation; without one,
+            // the libration-angle file (kernels that carry only positions are common).
+            let kernel_pa = match ephemeris.as_deref() {
+                Some(SunMoonSource::Kernels(k)) => match k.moon_pa(t0) {
+                    Ok(_) => {
+                        k.moon_pa(t1).map_err(|e| data_err(e.to_string()))?;
+                        true
+                    }
+                    Err(SpiceError::MissingBody { .. }) => false,
+                    Err(e) => return Err(data_err(e.to_string())),
+                },
+                _ => false,
+            };
+            let orientation = if kernel_pa {
+                MoonPa::Kernels
+            } else {
+                let path = data.file(&sc.moon.orientation);
+                let o = MoonOrientation::load(&path).map_err(|e| data_err(e.to_string()))?;
+                o.check_covers(t0, t1)
+                    .map_err(|e| data_err(e.to_string()))?;
+                MoonPa::Librations(Arc::new(o))
+            };
             let w = Vec3::from(sc.moon.orientation_offset_rad);
             Some(MoonCentral {
-                orientation: Arc::new(o),
+                orientation,
                 offset: (w != Vec3::zeros()).then(|| frame_rotation(&w)),
                 earth: sc.third_body.earth,
                 gm_earth: match (ephemeris.as_deref(), sc.third_body.gm) {
@@ -1308,10 +1336,14 @@ impl Models {
                 let tdb = self.time.tdb_series_j2000_s(t);
                 // NaN (→ a non-finite-state error) outside the data windows.
                 let nan = Vec3::repeat(f64::NAN);
-                let mut m = mc
-                    .orientation
-                    .t_mi_to_pa(tdb)
-                    .unwrap_or_else(|_| Mat3::repeat(f64::NAN));
+                let pa = match (&mc.orientation, self.ephemeris.as_deref()) {
+                    (MoonPa::Librations(o), _) => o.t_mi_to_pa(tdb).ok(),
+                    (MoonPa::Kernels, Some(SunMoonSource::Kernels(k))) => {
+                        k.moon_pa(tdb).ok().map(|o| o.m_j2000_to_body)
+                    }
+                    (MoonPa::Kernels, _) => None,
+                };
+                let mut m = pa.unwrap_or_else(|| Mat3::repeat(f64::NAN));
                 if let Some(off) = &mc.offset {
                     m = off * m;
                 }
