@@ -135,8 +135,13 @@ fn out_may_not_name_an_input() {
     // Through a hard link too, and for the gravity file the scenario reads.
     let data = d.join("data");
     std::fs::create_dir_all(&data).unwrap();
-    let gfc = data.join("earth_GEMT1.gfc");
-    std::fs::write(&gfc, sixdof::environment::gravity::GEMT1_GFC).unwrap();
+    // 3B's field is the reference's, GGM05C.
+    let gfc = data.join("earth_GGM05C.gfc");
+    let field = std::fs::read(
+        sixdof::sim::simulation::DataDir::default_for_cli().file("earth_GGM05C.gfc"),
+    )
+    .unwrap();
+    std::fs::write(&gfc, &field).unwrap();
     let link = d.join("link.gfc");
     std::fs::hard_link(&gfc, &link).unwrap();
     let (code, err) = sixdof(&[
@@ -150,10 +155,7 @@ fn out_may_not_name_an_input() {
     ]);
     assert_eq!(code, 1);
     assert!(err.contains("is the gravity field"), "{err}");
-    assert_eq!(
-        std::fs::read_to_string(&gfc).unwrap(),
-        sixdof::environment::gravity::GEMT1_GFC
-    );
+    assert_eq!(std::fs::read(&gfc).unwrap(), field);
     let cmp = d.join("cmp.csv");
     std::fs::write(&cmp, "time\n0\n").unwrap();
     let (code, err) = sixdof(&["run", "--case", "2", "--compare", s(&cmp), "--out", s(&cmp)]);
