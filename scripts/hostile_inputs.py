@@ -134,7 +134,11 @@ try:
         init(); names = ["q_eiToBody_s","q_eiToBody_x","q_eiToBody_y","q_eiToBody_z","bodyAngularVelocityWrtEi_rad_s_Roll","bodyAngularVelocityWrtEi_rad_s_Pitch","bodyAngularVelocityWrtEi_rad_s_Yaw","eiPosition_m_X","eiPosition_m_Y","eiPosition_m_Z","eiVelocity_m_s_X","eiVelocity_m_s_Y","eiVelocity_m_s_Z"]
         s.setReal([vr[n] for n in names], arg)
         status = s.fmi2DoStep(s.component, 0.0, 1.0, 1)
-        ok = s.getBoolean([vr["measurementsValid"]])[0]
+        # Builds before issue 19 have no validity output: there "valid" is a non-zero error.
+        if "measurementsValid" in vr:
+            ok = s.getBoolean([vr["measurementsValid"]])[0]
+        else:
+            ok = s.getReal([vr["pointingError_deg"]])[0] != 0.0
         print("STATUS", status, "VALID", ok)
         sys.exit(0 if (status == 1 and not ok) or (status == 0 and ok) else 3)
     print("OK")
