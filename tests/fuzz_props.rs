@@ -1,6 +1,7 @@
 //! Bounded property-based fuzzing (issue 19) on stable Rust: the harnesses of
-//! `tests/fuzz_harness` (also the `cargo fuzz` targets in `fuzz/`) on random bytes, a few
-//! hundred cases each, so CI runs them in seconds. `PROPTEST_CASES=N` runs more.
+//! `tests/fuzz_harness` (also the `cargo fuzz` targets in `fuzz/`) on random bytes, 4 096
+//! cases of each parser and 1 024 call sequences and states, so CI runs them in about a
+//! second. `PROPTEST_CASES=N` runs N of each.
 
 mod fuzz_harness;
 
@@ -20,7 +21,7 @@ fn config(cases: u32) -> ProptestConfig {
 }
 
 proptest! {
-    #![proptest_config(config(512))]
+    #![proptest_config(config(4096))]
 
     #[test]
     fn scenario_parser(data in proptest::collection::vec(any::<u8>(), 0..600)) {
@@ -39,7 +40,7 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(config(256))]
+    #![proptest_config(config(1024))]
 
     #[test]
     fn fmu_state_deserialization(data in proptest::collection::vec(any::<u8>(), 0..200)) {
