@@ -137,10 +137,9 @@ fn out_may_not_name_an_input() {
     std::fs::create_dir_all(&data).unwrap();
     // 3B's field is the reference's, GGM05C.
     let gfc = data.join("earth_GGM05C.gfc");
-    let field = std::fs::read(
-        sixdof::sim::simulation::DataDir::default_for_cli().file("earth_GGM05C.gfc"),
-    )
-    .unwrap();
+    let field =
+        std::fs::read(sixdof::sim::simulation::DataDir::default_for_cli().file("earth_GGM05C.gfc"))
+            .unwrap();
     std::fs::write(&gfc, &field).unwrap();
     let link = d.join("link.gfc");
     std::fs::hard_link(&gfc, &link).unwrap();

@@ -14,7 +14,7 @@ mod ssp;
 
 use sixdof::fmi2::closed_loop::{read_csv, run_closed_loop, ClosedLoopOptions, Coupling};
 use sixdof::fmi2::master::{run_case_with_fmu, FmuRunOptions, ScenarioSource};
-use sixdof::sim::outputs::COLUMNS;
+use sixdof::sim::outputs::{all_columns, n_all_columns};
 use sixdof::sim::simulation::{DataDir, Simulation};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -111,9 +111,10 @@ fn cases_through_libcosim_equal_the_library_and_the_rust_master() {
         for (k, (t, cols)) in rows.iter().enumerate() {
             let (l, m) = (&lib[k + 1], &master[k + 1]);
             assert_eq!(*t, l.time_s, "{case}");
-            assert_eq!(cols.len(), COLUMNS.len() - 1, "{case}: every output");
+            // Every FMU output but the time: the Earth columns, then the lunar ones.
+            assert_eq!(cols.len(), n_all_columns() - 1, "{case}: every output");
             for (name, v) in cols {
-                let c = COLUMNS.iter().find(|c| c.name == name).unwrap();
+                let c = all_columns().find(|c| c.name == name).unwrap();
                 values += 1;
                 if *v != (c.get)(l) || *v != (c.get)(m) {
                     differ += 1;

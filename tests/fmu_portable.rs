@@ -155,9 +155,11 @@ fn packaged_linux64_binaries_are_stripped() {
         let promised = promised_functions(&model_description(id)).unwrap();
         check_binary(&bytes, Platform::Linux64, &promised).unwrap();
     }
-    // SixDof's library was 35 MB with debug information, 2.2 MB with objcopy --strip-debug.
+    // The section checks above are the proof of stripping; the size catches debug information
+    // coming back by another route (SixDof's library was 35 MB with it, 2.2 MB with objcopy
+    // --strip-debug, 2.1 MB stripped after the Moon, SPICE and reliability code), not code growth.
     let (_, sixdof) = &packaged_linux64()[0];
-    assert!(sixdof.len() < 2_000_000, "{} bytes", sixdof.len());
+    assert!(sixdof.len() < 5_000_000, "{} bytes", sixdof.len());
     std::fs::remove_dir_all(dir).unwrap();
 }
 
