@@ -9,8 +9,8 @@
 
 mod fmu_common;
 
-#[path = "../fmu-build/src/ssp.rs"]
-mod ssp;
+// fmu-build's SSP writer, through fmu_common's include of fmu-build.
+use fmu_common::fmu_build::ssp;
 
 use sixdof::fmi2::closed_loop::{read_csv, run_closed_loop, ClosedLoopOptions, Coupling};
 use sixdof::fmi2::master::{run_case_with_fmu, FmuRunOptions, ScenarioSource};
