@@ -5,7 +5,7 @@
 //! the field-degree and lunar-frame sensitivities). The figures are printed (`--nocapture`).
 
 use sixdof::environment::ephemeris::Ephemeris;
-use sixdof::environment::moon_orientation::MoonOrientation;
+use sixdof::frames::moon_orientation::MoonOrientation;
 use sixdof::frames::time::tdb_minus_tt_s;
 use sixdof::math::{rotation_angle_between, Mat3, Vec3};
 use sixdof::sim::outputs::Outputs;
@@ -76,7 +76,7 @@ fn pa_matrix_matches_cspice_and_the_exact_angles() {
         let m = o.t_mi_to_pa(t).unwrap();
         let cs = Mat3::from_fn(|i, j| r[col(&h, &format!("m{i}{j}"))]);
         vs_cspice = vs_cspice.max(rotation_angle_between(&m, &cs));
-        let exact = sixdof::environment::moon_orientation::LibrationAngles {
+        let exact = sixdof::frames::moon_orientation::LibrationAngles {
             phi_rad: l[col(&hl, "phi_rad")],
             theta_rad: l[col(&hl, "theta_rad")],
             psi_rad: l[col(&hl, "psi_rad")],

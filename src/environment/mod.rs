@@ -4,7 +4,6 @@
 //! * [`atmosphere`]: MET and constant-density atmospheres.
 //! * [`ephemeris`]: JPL DE405/DE421/DE440 Sun and Moon positions (the compact format).
 //! * [`spice`]: SPICE kernels (SPK, binary PCK, meta-kernels): Sun, Earth, Moon, lunar PA frame.
-//! * [`moon_orientation`]: the Moon's principal-axis frame from the DE421 libration angles.
 //! * [`third_body`]: third-body perturbing acceleration.
 //! * [`drag`]: ballistic drag in a co-rotating atmosphere.
 //! * [`gravity_torque`]: gravity-gradient torque.
@@ -18,6 +17,5 @@ pub mod drag;
 pub mod ephemeris;
 pub mod gravity;
 pub mod gravity_torque;
-pub mod moon_orientation;
 pub mod spice;
 pub mod third_body;

@@ -5,11 +5,13 @@
 //!   polar motion) with the reference's scheduling.
 //! * [`geodetic`]: Earth-fixed Cartesian ↔ geodetic coordinates on an ellipsoid.
 //! * [`attitude`]: LVLH frame, Euler sequences, attitude initialisation.
+//! * [`moon_orientation`]: MI → the Moon's principal axes from the DE421 libration angles.
 //!
-//! The Moon's orientation belongs here too. May import [`crate::math`] and [`crate::reference`]
+//! May import [`crate::math`] and [`crate::reference`]
 //! (the latter in tests); never the environment models, the simulation, FMI or `verify`.
 
 pub mod attitude;
 pub mod earth_orientation;
 pub mod geodetic;
+pub mod moon_orientation;
 pub mod time;

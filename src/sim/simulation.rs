@@ -10,12 +10,12 @@ use crate::environment::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
 use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
-use crate::environment::moon_orientation::MoonOrientation;
 use crate::environment::spice::{Kernels, SpiceError};
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
 use crate::frames::geodetic::fixed_to_geodetic;
+use crate::frames::moon_orientation::MoonOrientation;
 use crate::frames::time::TimeModel;
 use crate::math::{Mat3, Quat, Vec3};
 use crate::sim::dynamics::{
