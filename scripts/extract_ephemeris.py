@@ -41,13 +41,13 @@ Provenance (data/ README)
   it they drift from it (5 cm for the Sun by 2053), so the later years are left out. DE440 is the
   ephemeris of the NESC lunar cases (2025-2026).
 
-Ephemeris format "SXDEPH", version 1 (all integers u32, all reals f64, little-endian)
+Ephemeris format "SXDEPH", version 2 (all integers u32, all reals f64, little-endian)
 -----------------------------------------------------------------------------------
 Header, 512 bytes:
 
     offset  size  field
          0     8  magic  b"SXDEPH\\x00\\x01"
-         8     4  format version (= 1)
+         8     4  format version (= 2)
         12     4  header length in bytes (= 512): records start here
         16    16  source name, ASCII, NUL-padded (e.g. "DE405")
         32   160  provenance, ASCII, NUL-padded (package name and version, JPL reference)
@@ -66,8 +66,14 @@ Header, 512 bytes:
        288     8  GM Earth + Moon, au^3/day^2               (GMB)
        296     8  speed of light, km/s                      (CLIGHT)
        304     8  ephemeris number                          (DENUM)
-       312     8  u64 FNV-1a 64-bit hash of all record bytes (offset 512 to the end)
+       312     8  u64 FNV-1a 64-bit hash of the whole file (header and records) with
+                  these eight bytes taken as zero
        320   192  zero padding
+
+Version 1 (up to issue 19) hashed the record bytes only, so the header (EMRAT, AU, GM, the
+window, the layout) could be edited unnoticed; the readers refuse version 1 and name this
+script, which writes version 2 from the same sources (the records are unchanged byte for
+byte; only the version field and the hash differ).
 
 Then N records of L f64 each. A record is
     [jd_start, jd_end, Sun block, EMB block, Moon block]
@@ -78,13 +84,13 @@ Axes: ICRF (the DE frame, aligned with J2000 to the few-milliarcsecond level). T
 Sun and EMB are relative to the solar-system barycentre, the Moon relative to the Earth.
 The file is read by `src/environment/ephemeris.rs` (`Ephemeris::load`).
 
-Libration format "SXLIBR", version 1 (same conventions)
+Libration format "SXLIBR", version 2 (same conventions)
 -------------------------------------------------------
 The same 512-byte header and record layout with one "body", the three lunar Euler angles:
 
     offset  size  field
          0     8  magic  b"SXLIBR\\x00\\x01"
-         8     4  format version (= 1)
+         8     4  format version (= 2)
         12     4  header length (= 512)
         16    16  source name ("DE421")
         32   160  provenance
@@ -97,7 +103,7 @@ The same 512-byte header and record layout with one "body", the three lunar Eule
        236    28  zero padding
        264     8  ephemeris number (DENUM)
        272    40  zero padding
-       312     8  u64 FNV-1a 64-bit hash of all record bytes
+       312     8  u64 FNV-1a 64-bit hash of the whole file, this field taken as zero
        320   192  zero padding
 
 Records are [jd_start, jd_end, block], the block n_sub subintervals x 3 angles (phi, theta,
@@ -126,8 +132,9 @@ import numpy as np
 
 MAGIC = b"SXDEPH\x00\x01"
 MAGIC_LIBRATIONS = b"SXLIBR\x00\x01"
-VERSION = 1
+VERSION = 2  # 2: the checksum covers the header too (issue 19)
 HEADER_LEN = 512
+CHECKSUM_OFFSET = 312
 BODIES = (("sun", "Sun"), ("earthmoon", "EMB"), ("moon", "Moon"))
 JPL_REFERENCES = {
     "de405": "Standish 1998 JPL IOM 312.F-98-048",
@@ -192,7 +199,8 @@ def write_file(path, magic, source, prov, starts, jdelta, descriptors, blocks, c
         struct.pack_into("<III", hdr, 224 + 12 * i, n_coef, n_sub, off)
     for off, value in constants:
         struct.pack_into("<d", hdr, off, value)
-    struct.pack_into("<Q", hdr, 312, fnv1a64(body))
+    # Version 2: the hash of every byte of the file, the hash field itself still zero here.
+    struct.pack_into("<Q", hdr, CHECKSUM_OFFSET, fnv1a64(bytes(hdr) + body))
 
     os.makedirs(os.path.dirname(path), exist_ok=True)
     data = bytes(hdr) + body

@@ -9,12 +9,13 @@
 //! coefficients, unchanged). The library reads them at run time from a path: the CLI passes
 //! `data/…`, the FMU its resources directory.
 //!
-//! Format, version 1 (integers u32, reals f64, all little-endian). Header of 512 bytes:
+//! Format, version 2 (integers u32, reals f64, all little-endian; the container is
+//! [`crate::frames::chebyshev_file`], shared with the libration angles). Header of 512 bytes:
 //!
 //! | offset | size | field |
 //! |---:|---:|---|
 //! | 0 | 8 | magic `b"SXDEPH\0\x01"` |
-//! | 8 | 4 | format version (1) |
+//! | 8 | 4 | format version (2; version 1 is refused, see below) |
 //! | 12 | 4 | header length in bytes (512): records start here |
 //! | 16 | 16 | source name, ASCII, NUL-padded (`DE405`) |
 //! | 32 | 160 | provenance, ASCII, NUL-padded (JPL reference, PyPI package and version) |
@@ -25,13 +26,19 @@
 //! | 220 | 4 | f64 values per record L |
 //! | 224 | 36 | Sun, EMB, Moon descriptors: (n_coef, n_sub, offset in the record in f64) each |
 //! | 264 | 48 | AU (km), EMRAT, GMS and GMB (au³/day²), CLIGHT (km/s), DENUM |
-//! | 312 | 8 | u64 FNV-1a hash of the record bytes |
+//! | 312 | 8 | u64 FNV-1a 64 hash of the whole file, this field taken as zero |
+//! | 320 | 192 | zero padding |
 //!
 //! followed by N records of L f64: `[jd_start, jd_end, Sun, EMB, Moon]`, each body block being
 //! n_sub equal subintervals × 3 axes × n_coef Chebyshev coefficients (km, degree 0 first). Sun
 //! and EMB are barycentric, the Moon geocentric, all in ICRF axes (the DE405 frame; JEOD and the
 //! NESC cases take it as J2000 — the two differ by tens of milliarcseconds, which a
 //! third-body acceleration does not resolve).
+//!
+//! Version 1 hashed the records only: an edited EMRAT (which splits the EMB into Earth and
+//! Moon), AU or GM, window or layout was read as valid (issue 19). Version 2's hash covers every
+//! byte of the header and the records; a version-1 file is refused with the advice to
+//! regenerate it with `scripts/extract_ephemeris.py`.
 //!
 //! # Time argument: TT passed as TDB
 //!
@@ -53,15 +60,14 @@
 //! `tests/data/ephemeris_jplephem_de405.csv`, `scripts/check_ephemeris_jplephem.py`).
 //! [`Ephemeris::geocentric_sun_moon_j2000`] takes ≈ 0.3 µs and does not allocate.
 
+use crate::frames::chebyshev_file::{self, rd_f64, ContainerError};
 use crate::frames::time::{JD_J2000, SECONDS_PER_DAY};
 use crate::math::Vec3;
 use std::path::Path;
 
 const MAGIC: [u8; 8] = *b"SXDEPH\x00\x01";
-const FORMAT_VERSION: u32 = 1;
-const HEADER_LEN: usize = 512;
 /// Largest number of Chebyshev coefficients per component the evaluator handles.
-pub const MAX_COEFFICIENTS: usize = 32;
+pub use crate::frames::chebyshev_file::MAX_COEFFICIENTS;
 const KM_TO_M: f64 = 1000.0;
 
 /// Errors of loading or evaluating the ephemeris. Every variant names the file.
@@ -75,7 +81,7 @@ pub enum EphemerisError {
     },
     #[error("ephemeris file {path}: bad magic {found:02x?} (expected {MAGIC:02x?}): not a sixdof ephemeris file")]
     BadMagic { path: String, found: Vec<u8> },
-    #[error("ephemeris file {path}: format version {found} not supported (this reader reads version {FORMAT_VERSION})")]
+    #[error("ephemeris file {path}: {}", ContainerError::version_message(*.found))]
     UnsupportedVersion { path: String, found: u32 },
     #[error("ephemeris file {path}: truncated: {what}: need {expected} bytes, file has {found}")]
     Truncated {
@@ -92,7 +98,7 @@ pub enum EphemerisError {
         index: usize,
         what: String,
     },
-    #[error("ephemeris file {path}: checksum mismatch (header {expected:#018x}, records {found:#018x}): file is corrupt")]
+    #[error("ephemeris file {path}: checksum mismatch (header says {expected:#018x}, the file hashes to {found:#018x}): file is corrupt or edited")]
     Checksum {
         path: String,
         expected: u64,
@@ -118,15 +124,7 @@ pub enum Body {
 }
 
 /// Layout of one body's coefficients within a record.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct BodyLayout {
-    /// Chebyshev coefficients per component per subinterval.
-    pub n_coef: usize,
-    /// Subintervals per record.
-    pub n_sub: usize,
-    /// Index of the first coefficient within a record (f64 units).
-    pub offset: usize,
-}
+pub use crate::frames::chebyshev_file::BlockLayout as BodyLayout;
 
 /// Geocentric Sun and Moon, ICRF/J2000 axes, SI units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,163 +159,57 @@ pub struct Ephemeris {
     coeffs: Vec<f64>,
 }
 
-fn fnv1a64(data: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in data {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
-fn rd_u32(b: &[u8], off: usize) -> u32 {
-    u32::from_le_bytes(b[off..off + 4].try_into().expect("4 bytes"))
-}
-fn rd_u64(b: &[u8], off: usize) -> u64 {
-    u64::from_le_bytes(b[off..off + 8].try_into().expect("8 bytes"))
-}
-fn rd_f64(b: &[u8], off: usize) -> f64 {
-    f64::from_le_bytes(b[off..off + 8].try_into().expect("8 bytes"))
-}
-fn rd_str(b: &[u8]) -> String {
-    let end = b.iter().position(|&c| c == 0).unwrap_or(b.len());
-    String::from_utf8_lossy(&b[..end]).into_owned()
-}
-
 impl Ephemeris {
     /// Read and validate an ephemeris file.
     pub fn load(path: impl AsRef<Path>) -> Result<Ephemeris, EphemerisError> {
         let p = path.as_ref();
         let name = p.display().to_string();
-        // Regular files only, bounded: `/dev/zero` or a FIFO named in a scenario (or in an FMU
-        // state) must neither read forever nor block.
-        let bytes = crate::limits::read_regular_file(p, crate::limits::MAX_DATA_FILE_BYTES)
-            .map_err(|e| EphemerisError::Io {
-                path: name.clone(),
-                source: match e {
-                    crate::limits::ReadError::Io(io) => io,
-                    other => std::io::Error::other(other.to_string()),
-                },
-            })?;
+        // Regular files only, bounded (see `chebyshev_file::read`).
+        let bytes = chebyshev_file::read(p).map_err(|source| EphemerisError::Io {
+            path: name.clone(),
+            source,
+        })?;
         Self::from_bytes(&bytes, &name)
     }
 
     /// Parse and validate the bytes of an ephemeris file; `name` is used in error messages.
     pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Ephemeris, EphemerisError> {
         let path = name.to_string();
-        let bad = |what: String| EphemerisError::BadHeader {
-            path: path.clone(),
-            what,
-        };
-        if bytes.len() < 8 || bytes[..8] != MAGIC {
-            return Err(EphemerisError::BadMagic {
-                path: path.clone(),
-                found: bytes[..bytes.len().min(8)].to_vec(),
-            });
-        }
-        if bytes.len() < HEADER_LEN {
-            return Err(EphemerisError::Truncated {
-                path: path.clone(),
-                what: "header",
-                expected: HEADER_LEN,
-                found: bytes.len(),
-            });
-        }
-        let version = rd_u32(bytes, 8);
-        if version != FORMAT_VERSION {
-            return Err(EphemerisError::UnsupportedVersion {
-                path: path.clone(),
-                found: version,
-            });
-        }
-        let header_len = rd_u32(bytes, 12) as usize;
-        if header_len != HEADER_LEN {
-            return Err(bad(format!(
-                "header length {header_len}, expected {HEADER_LEN}"
-            )));
-        }
-        let source = rd_str(&bytes[16..32]);
-        let provenance = rd_str(&bytes[32..192]);
-        let start_jd = rd_f64(bytes, 192);
-        let end_jd = rd_f64(bytes, 200);
-        let record_days = rd_f64(bytes, 208);
-        let n_records = rd_u32(bytes, 216) as usize;
-        let record_len = rd_u32(bytes, 220) as usize;
-        let mut bodies = [BodyLayout {
-            n_coef: 0,
-            n_sub: 0,
-            offset: 0,
-        }; 3];
-        for (i, b) in bodies.iter_mut().enumerate() {
-            let o = 224 + 12 * i;
-            *b = BodyLayout {
-                n_coef: rd_u32(bytes, o) as usize,
-                n_sub: rd_u32(bytes, o + 4) as usize,
-                offset: rd_u32(bytes, o + 8) as usize,
-            };
-        }
+        let f = chebyshev_file::parse(bytes, &MAGIC, &["Sun", "EMB", "Moon"]).map_err(|e| {
+            let path = path.clone();
+            match e {
+                ContainerError::BadMagic { found } => EphemerisError::BadMagic { path, found },
+                ContainerError::UnsupportedVersion { found } => {
+                    EphemerisError::UnsupportedVersion { path, found }
+                }
+                ContainerError::Truncated {
+                    what,
+                    expected,
+                    found,
+                } => EphemerisError::Truncated {
+                    path,
+                    what,
+                    expected,
+                    found,
+                },
+                ContainerError::BadHeader(what) => EphemerisError::BadHeader { path, what },
+                ContainerError::BadRecord { index, what } => {
+                    EphemerisError::BadRecord { path, index, what }
+                }
+                ContainerError::Checksum { expected, found } => EphemerisError::Checksum {
+                    path,
+                    expected,
+                    found,
+                },
+            }
+        })?;
+        // The constants: inside the checksum since format version 2.
         let au_km = rd_f64(bytes, 264);
         let emrat = rd_f64(bytes, 272);
         let gms_au3_day2 = rd_f64(bytes, 280);
         let gmb_au3_day2 = rd_f64(bytes, 288);
         let clight_km_s = rd_f64(bytes, 296);
         let denum = rd_f64(bytes, 304);
-        let checksum = rd_u64(bytes, 312);
-
-        // Header consistency.
-        if !(record_days > 0.0 && record_days.is_finite()) {
-            return Err(bad(format!("record length {record_days} days")));
-        }
-        if n_records == 0 {
-            return Err(bad("no records".into()));
-        }
-        if !(start_jd.is_finite()
-            && (end_jd - start_jd - n_records as f64 * record_days).abs() < 1e-9)
-        {
-            return Err(bad(format!(
-                "window JD {start_jd} .. {end_jd} does not hold {n_records} records of {record_days} days"
-            )));
-        }
-        // Record boundaries must fall on half days so that offsets in seconds are exact.
-        let start_s = (start_jd - JD_J2000) * SECONDS_PER_DAY;
-        let record_s = record_days * SECONDS_PER_DAY;
-        if (start_s / 43_200.0).fract() != 0.0 || (record_s / 43_200.0).fract() != 0.0 {
-            return Err(bad(format!(
-                "window start JD {start_jd} or record length {record_days} d not on a half day"
-            )));
-        }
-        let mut expected_off = 2;
-        for (i, b) in bodies.iter().enumerate() {
-            let label = ["Sun", "EMB", "Moon"][i];
-            if b.n_coef < 2
-                || b.n_coef > MAX_COEFFICIENTS
-                || b.n_sub == 0
-                || b.offset != expected_off
-            {
-                return Err(bad(format!(
-                    "{label} descriptor (n_coef {}, n_sub {}, offset {}) invalid (need 2 ≤ n_coef ≤ {MAX_COEFFICIENTS}, n_sub ≥ 1, offset {expected_off})",
-                    b.n_coef, b.n_sub, b.offset
-                )));
-            }
-            if (record_s / b.n_sub as f64 / 43_200.0).fract() != 0.0 {
-                return Err(bad(format!(
-                    "{label} subinterval of {record_days}/{} days not on a half day",
-                    b.n_sub
-                )));
-            }
-            // Checked: a corrupt descriptor must be an error, not an overflow.
-            expected_off = 3usize
-                .checked_mul(b.n_coef)
-                .and_then(|x| x.checked_mul(b.n_sub))
-                .and_then(|x| x.checked_add(expected_off))
-                .filter(|x| *x <= u32::MAX as usize)
-                .ok_or_else(|| bad(format!("{label} descriptor n_sub {} too large", b.n_sub)))?;
-        }
-        if record_len != expected_off {
-            return Err(bad(format!(
-                "record length {record_len} f64, descriptors imply {expected_off}"
-            )));
-        }
         for (what, v) in [
             ("AU", au_km),
             ("EMRAT", emrat),
@@ -325,85 +217,31 @@ impl Ephemeris {
             ("GMB", gmb_au3_day2),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(bad(format!("constant {what} = {v}")));
-            }
-        }
-
-        let expected_len = n_records
-            .checked_mul(record_len)
-            .and_then(|x| x.checked_mul(8))
-            .and_then(|x| x.checked_add(HEADER_LEN))
-            .unwrap_or(usize::MAX);
-        if bytes.len() < expected_len {
-            return Err(EphemerisError::Truncated {
-                path: path.clone(),
-                what: "records",
-                expected: expected_len,
-                found: bytes.len(),
-            });
-        }
-        if bytes.len() > expected_len {
-            return Err(bad(format!(
-                "{} trailing bytes after the last record",
-                bytes.len() - expected_len
-            )));
-        }
-        let body_bytes = &bytes[HEADER_LEN..];
-        let found = fnv1a64(body_bytes);
-        if found != checksum {
-            return Err(EphemerisError::Checksum {
-                path: path.clone(),
-                expected: checksum,
-                found,
-            });
-        }
-        let coeffs: Vec<f64> = body_bytes
-            .chunks_exact(8)
-            .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
-            .collect();
-        for i in 0..n_records {
-            let r = &coeffs[i * record_len..(i + 1) * record_len];
-            let s = start_jd + i as f64 * record_days;
-            if r[0] != s || r[1] != s + record_days {
-                return Err(EphemerisError::BadRecord {
-                    path: path.clone(),
-                    index: i,
-                    what: format!(
-                        "spans JD {} .. {}, expected {} .. {}",
-                        r[0],
-                        r[1],
-                        s,
-                        s + record_days
-                    ),
-                });
-            }
-            if let Some(k) = r.iter().position(|v| !v.is_finite()) {
-                return Err(EphemerisError::BadRecord {
-                    path: path.clone(),
-                    index: i,
-                    what: format!("non-finite value at position {k}"),
+                return Err(EphemerisError::BadHeader {
+                    path,
+                    what: format!("constant {what} = {v}"),
                 });
             }
         }
         Ok(Ephemeris {
-            end_s: start_s + n_records as f64 * record_s,
             path,
-            source,
-            provenance,
-            start_jd,
-            end_jd,
-            start_s,
-            record_s,
-            n_records,
-            record_len,
-            bodies,
+            source: f.source,
+            provenance: f.provenance,
+            start_jd: f.start_jd,
+            end_jd: f.end_jd,
+            start_s: f.start_s,
+            end_s: f.end_s,
+            record_s: f.record_s,
+            n_records: f.n_records,
+            record_len: f.record_len,
+            bodies: [f.blocks[0], f.blocks[1], f.blocks[2]],
             au_km,
             emrat,
             gms_au3_day2,
             gmb_au3_day2,
             clight_km_s,
             denum,
-            coeffs,
+            coeffs: f.coeffs,
         })
     }
 
@@ -770,11 +608,11 @@ mod tests {
         flipped[200_000] ^= 1;
         let c = Ephemeris::from_bytes(&flipped, "flip.bin").unwrap_err();
         assert!(matches!(c, EphemerisError::Checksum { .. }), "{c}");
-        let mut v2 = bytes.clone();
-        v2[8] = 2;
+        let mut v3 = bytes.clone();
+        v3[8] = 3;
         assert!(matches!(
-            Ephemeris::from_bytes(&v2, "v2.bin").unwrap_err(),
-            EphemerisError::UnsupportedVersion { found: 2, .. }
+            Ephemeris::from_bytes(&v3, "v3.bin").unwrap_err(),
+            EphemerisError::UnsupportedVersion { found: 3, .. }
         ));
         let io = Ephemeris::load("/nonexistent/de405.bin").unwrap_err();
         assert!(io.to_string().contains("/nonexistent/de405.bin"));
@@ -786,6 +624,133 @@ mod tests {
         huge[216..220].copy_from_slice(&u32::MAX.to_le_bytes());
         huge[228..232].copy_from_slice(&u32::MAX.to_le_bytes());
         assert!(Ephemeris::from_bytes(&huge, "huge.bin").is_err());
+    }
+
+    /// Issue 19's defect: EMRAT edited in a copy of the shipped file, the checksum left as it
+    /// was. The reader must refuse it, naming the file and the checksum mismatch (format
+    /// version 1 accepted it: its checksum covered the records only).
+    #[test]
+    fn edited_emrat_with_the_old_checksum_is_refused() {
+        let mut b = std::fs::read(DE405).unwrap();
+        let emrat = rd_f64(&b, 272);
+        assert_eq!(emrat, 81.30056);
+        b[272..280].copy_from_slice(&81.3006f64.to_le_bytes());
+        let err = refused(&b, "emrat_edited.bin");
+        let msg = err.to_string();
+        assert!(matches!(err, EphemerisError::Checksum { .. }), "{msg}");
+        assert!(
+            msg.contains("emrat_edited.bin") && msg.contains("checksum mismatch"),
+            "{msg}"
+        );
+    }
+
+    /// The error of a file that must be refused (without printing the accepted file's records).
+    fn refused(b: &[u8], name: &str) -> EphemerisError {
+        match Ephemeris::from_bytes(b, name) {
+            Ok(_) => panic!("{name} accepted"),
+            Err(e) => e,
+        }
+    }
+
+    /// One edit per class of header field, each consistent with the rest of the header (so no
+    /// structural check objects), the checksum left as it was: the checksum refuses every one.
+    /// Re-sealed (checksum recomputed), the same edit is accepted — so it is the checksum, not
+    /// another check, that refuses it — except the moved window, which the record spans catch.
+    #[test]
+    fn every_header_field_class_is_inside_the_checksum() {
+        use crate::frames::chebyshev_file::seal;
+        let orig = std::fs::read(DE405).unwrap();
+        let put_f64 =
+            |b: &mut Vec<u8>, off: usize, v: f64| b[off..off + 8].copy_from_slice(&v.to_le_bytes());
+        let put_u32 =
+            |b: &mut Vec<u8>, off: usize, v: u32| b[off..off + 4].copy_from_slice(&v.to_le_bytes());
+        type Edit = Box<dyn Fn(&mut Vec<u8>)>;
+        let scaled = |off: usize| -> Edit {
+            Box::new(move |b: &mut Vec<u8>| {
+                let v = rd_f64(b, off);
+                b[off..off + 8].copy_from_slice(&(v * (1.0 + 1e-12)).to_le_bytes())
+            })
+        };
+        let edits: Vec<(&str, Edit, bool)> = vec![
+            ("source name", Box::new(|b| b[20] = b'6'), true),
+            ("provenance", Box::new(|b| b[40] ^= 0x20), true),
+            (
+                "window (moved by one record)",
+                Box::new(move |b| {
+                    let (s, e) = (rd_f64(b, 192), rd_f64(b, 200));
+                    put_f64(b, 192, s + 32.0);
+                    put_f64(b, 200, e + 32.0);
+                }),
+                false,
+            ),
+            (
+                "layout (Sun as 22 coefficients × 1 subinterval)",
+                Box::new(move |b| {
+                    put_u32(b, 224, 22);
+                    put_u32(b, 228, 1);
+                }),
+                true,
+            ),
+            ("AU", scaled(264), true),
+            ("EMRAT", scaled(272), true),
+            ("GMS", scaled(280), true),
+            ("GMB", scaled(288), true),
+            ("CLIGHT", scaled(296), true),
+            ("DENUM", Box::new(move |b| put_f64(b, 304, 406.0)), true),
+            (
+                "padding after the descriptors",
+                Box::new(|b| b[261] = 1),
+                true,
+            ),
+            ("padding after the checksum", Box::new(|b| b[500] = 1), true),
+            ("the checksum itself", Box::new(|b| b[315] ^= 0x10), true),
+        ];
+        for (what, edit, valid_when_sealed) in &edits {
+            let mut b = orig.clone();
+            edit(&mut b);
+            assert_ne!(b, orig, "{what}: no edit");
+            let err = refused(&b, "edited.bin");
+            let msg = err.to_string();
+            assert!(
+                matches!(err, EphemerisError::Checksum { .. })
+                    && msg.contains("edited.bin")
+                    && msg.contains("checksum mismatch"),
+                "{what}: {msg}"
+            );
+            seal(&mut b);
+            let resealed = Ephemeris::from_bytes(&b, "resealed.bin");
+            if *valid_when_sealed {
+                assert!(resealed.is_ok(), "{what}: {:?}", resealed.err());
+            } else {
+                let err = refused(&b, "resealed.bin");
+                assert!(
+                    matches!(err, EphemerisError::BadRecord { index: 0, .. }),
+                    "{what}: {err}"
+                );
+            }
+        }
+        // The fields checked before the checksum: magic, version, header length.
+        let mut b = orig.clone();
+        b[3] = b'X';
+        let err = refused(&b, "magic.bin");
+        assert!(matches!(err, EphemerisError::BadMagic { .. }), "{err}");
+        let mut b = orig.clone();
+        b[13] = 1; // 256 instead of 512
+        let err = refused(&b, "hlen.bin");
+        assert!(err.to_string().contains("header length"), "{err}");
+        // A version-1 file (the old format) is refused with the way out.
+        let mut b = orig.clone();
+        b[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let msg = Ephemeris::from_bytes(&b, "old.bin")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("old.bin")
+                && msg.contains("version 1")
+                && msg.contains("regenerate")
+                && msg.contains("scripts/extract_ephemeris.py"),
+            "{msg}"
+        );
     }
 
     /// CSV rows: t_tdb_j2000_s, sun x y z (m), moon x y z (m), sun vx vy vz, moon vx vy vz (m/s).

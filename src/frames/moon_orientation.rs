@@ -1,5 +1,5 @@
 //! The Moon's orientation: the DE421 lunar libration angles (the project's "SXLIBR" file, see
-//! `data/README.md`) and the MI (J2000/ICRF axes) → principal-axis (PA) rotation built from them.
+//! `data/README.md`; the container, format version 2, is [`crate::frames::chebyshev_file`]) and the MI (J2000/ICRF axes) → principal-axis (PA) rotation built from them.
 //!
 //! The angles are 3-1-3 Euler angles of the PA frame with respect to the ICRF, functions of TDB:
 //! `M_mi_to_pa = R3(ψ)·R1(θ)·R3(φ)` (frame rotations, `v_pa = M·v_mi`). Each angle's Chebyshev
@@ -7,13 +7,12 @@
 //! ≈ 5 000 rad (not reduced modulo 2π), and a forward sum accumulates 3 ulp of rounding there,
 //! Clenshaw at most one (9.1e-13 rad; `docs/spice-kernels.md`).
 
+use crate::frames::chebyshev_file::{self, ContainerError};
 use crate::frames::time::{JD_J2000, SECONDS_PER_DAY};
 use crate::math::{rot_x, rot_z, Mat3, Vec3};
 use std::path::Path;
 
 const MAGIC: [u8; 8] = *b"SXLIBR\x00\x01";
-const HEADER_LEN: usize = 512;
-const MAX_COEFFICIENTS: usize = 32;
 
 #[derive(Debug, thiserror::Error)]
 pub enum LibrationError {
@@ -77,22 +76,6 @@ pub struct MoonOrientation {
     coeffs: Vec<f64>,
 }
 
-fn rd_u32(b: &[u8], off: usize) -> u32 {
-    u32::from_le_bytes(b[off..off + 4].try_into().expect("4 bytes"))
-}
-fn rd_f64(b: &[u8], off: usize) -> f64 {
-    f64::from_le_bytes(b[off..off + 8].try_into().expect("8 bytes"))
-}
-
-fn fnv1a64(data: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in data {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
 /// Clenshaw sum of `Σ c_j T_j(x)` and of its derivative in x, the degree-0 coefficient added
 /// last (it carries ψ's magnitude; the small terms keep their own precision until then).
 #[inline]
@@ -118,103 +101,58 @@ fn clenshaw(c: &[f64], x: f64) -> (f64, f64) {
 }
 
 impl MoonOrientation {
+    /// Reads (bounded: regular files only, see [`chebyshev_file::read`]) and validates a file.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, LibrationError> {
         let p = path.as_ref();
         let name = p.display().to_string();
-        let bytes = std::fs::read(p).map_err(|source| LibrationError::Io {
+        let bytes = chebyshev_file::read(p).map_err(|source| LibrationError::Io {
             path: name.clone(),
             source,
         })?;
         Self::from_bytes(&bytes, &name)
     }
 
+    /// Parses and validates the bytes of a libration file; `name` is used in error messages.
     pub fn from_bytes(bytes: &[u8], name: &str) -> Result<Self, LibrationError> {
-        let bad = |what: String| LibrationError::Bad {
-            path: name.to_string(),
-            what,
-        };
-        if bytes.len() < HEADER_LEN || bytes[..8] != MAGIC {
-            return Err(bad(
-                "not an SXLIBR libration file (magic or header missing)".into(),
-            ));
-        }
-        if rd_u32(bytes, 8) != 1 || rd_u32(bytes, 12) as usize != HEADER_LEN {
-            return Err(bad("unsupported version or header length".into()));
-        }
-        let end0 = bytes[16..32].iter().position(|&c| c == 0).unwrap_or(16);
-        let source = String::from_utf8_lossy(&bytes[16..16 + end0]).into_owned();
-        let start_jd = rd_f64(bytes, 192);
-        let end_jd = rd_f64(bytes, 200);
-        let record_days = rd_f64(bytes, 208);
-        let n_records = rd_u32(bytes, 216) as usize;
-        let record_len = rd_u32(bytes, 220) as usize;
-        let (n_coef, n_sub, offset) = (
-            rd_u32(bytes, 224) as usize,
-            rd_u32(bytes, 228) as usize,
-            rd_u32(bytes, 232) as usize,
-        );
-        let checksum = u64::from_le_bytes(bytes[312..320].try_into().expect("8 bytes"));
-        if !(record_days > 0.0 && record_days.is_finite()) || n_records == 0 {
-            return Err(bad(format!(
-                "record length {record_days} days, {n_records} records"
-            )));
-        }
-        if !(2..=MAX_COEFFICIENTS).contains(&n_coef)
-            || n_sub == 0
-            || offset != 2
-            || record_len != 2 + 3 * n_coef * n_sub
-        {
-            return Err(bad(format!(
-                "descriptor (n_coef {n_coef}, n_sub {n_sub}, offset {offset}) does not match record length {record_len}"
-            )));
-        }
-        if (end_jd - start_jd - n_records as f64 * record_days).abs() > 1e-9 {
-            return Err(bad(format!(
-                "window JD {start_jd} .. {end_jd} does not hold {n_records} records"
-            )));
-        }
-        let start_s = (start_jd - JD_J2000) * SECONDS_PER_DAY;
-        let record_s = record_days * SECONDS_PER_DAY;
-        if (start_s / 43_200.0).fract() != 0.0
-            || (record_s / n_sub as f64 / 43_200.0).fract() != 0.0
-        {
-            return Err(bad("record grid not on half days".into()));
-        }
-        let expected = HEADER_LEN + n_records * record_len * 8;
-        if bytes.len() != expected {
-            return Err(bad(format!(
-                "{} bytes, the header implies {expected}",
-                bytes.len()
-            )));
-        }
-        let body = &bytes[HEADER_LEN..];
-        if fnv1a64(body) != checksum {
-            return Err(bad("checksum mismatch (file damaged)".into()));
-        }
-        let coeffs: Vec<f64> = body
-            .chunks_exact(8)
-            .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
-            .collect();
-        for i in 0..n_records {
-            let r = &coeffs[i * record_len..(i + 1) * record_len];
-            let s = start_jd + i as f64 * record_days;
-            if r[0] != s || r[1] != s + record_days || r.iter().any(|v| !v.is_finite()) {
-                return Err(bad(format!("record {i} malformed (span or values)")));
+        let f = chebyshev_file::parse(bytes, &MAGIC, &["angles"]).map_err(|e| {
+            let what = match e {
+                ContainerError::BadMagic { found } => format!(
+                    "not an SXLIBR libration file (magic {found:02x?}, expected {MAGIC:02x?})"
+                ),
+                ContainerError::UnsupportedVersion { found } => {
+                    ContainerError::version_message(found)
+                }
+                ContainerError::Truncated {
+                    what,
+                    expected,
+                    found,
+                } => format!("truncated: {what}: need {expected} bytes, file has {found}"),
+                ContainerError::BadHeader(what) => format!("invalid header: {what}"),
+                ContainerError::BadRecord { index, what } => format!("record {index}: {what}"),
+                ContainerError::Checksum { expected, found } => format!(
+                    "checksum mismatch (header says {expected:#018x}, the file hashes to \
+                     {found:#018x}): file is corrupt or edited"
+                ),
+            };
+            LibrationError::Bad {
+                path: name.to_string(),
+                what,
             }
-        }
+        })?;
+        let angles = f.blocks[0];
         Ok(Self {
             path: name.to_string(),
-            source,
-            start_jd,
-            end_jd,
-            start_s,
-            end_s: start_s + n_records as f64 * record_s,
-            record_s,
-            n_records,
-            record_len,
-            n_coef,
-            n_sub,
-            coeffs,
+            source: f.source,
+            start_jd: f.start_jd,
+            end_jd: f.end_jd,
+            start_s: f.start_s,
+            end_s: f.end_s,
+            record_s: f.record_s,
+            n_records: f.n_records,
+            record_len: f.record_len,
+            n_coef: angles.n_coef,
+            n_sub: angles.n_sub,
+            coeffs: f.coeffs,
         })
     }
 
@@ -307,5 +245,79 @@ mod tests {
     fn bad_files_are_named() {
         let err = MoonOrientation::from_bytes(&[0u8; 600], "x.bin").unwrap_err();
         assert!(err.to_string().contains("x.bin"), "{err}");
+        let dev = MoonOrientation::load("/dev/zero").unwrap_err().to_string();
+        assert!(
+            dev.contains("/dev/zero") && dev.contains("not a regular file"),
+            "{dev}"
+        );
+    }
+
+    const DE421_LIBRATIONS: &str = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/data/de421_librations_2024_2031.bin"
+    );
+
+    /// The SXLIBR header is inside the checksum as the ephemeris header is (issue 19): DENUM,
+    /// the window, the angles' descriptor and the free text, each edited consistently with the
+    /// old checksum kept, are refused naming the file and the mismatch; re-sealed, the
+    /// consistent edits are accepted (so the checksum is what refused them).
+    #[test]
+    fn every_header_field_class_is_inside_the_checksum() {
+        let orig = std::fs::read(DE421_LIBRATIONS).unwrap();
+        assert!(MoonOrientation::from_bytes(&orig, "ok.bin").is_ok());
+        type Edit = Box<dyn Fn(&mut Vec<u8>)>;
+        let edits: Vec<(&str, Edit, bool)> = vec![
+            ("source name", Box::new(|b| b[20] = b'0'), true),
+            ("provenance", Box::new(|b| b[40] ^= 0x20), true),
+            (
+                "DENUM",
+                Box::new(|b| b[264..272].copy_from_slice(&440.0f64.to_le_bytes())),
+                true,
+            ),
+            (
+                "window (moved by one record)",
+                Box::new(|b| {
+                    for off in [192, 200] {
+                        let v = f64::from_le_bytes(b[off..off + 8].try_into().unwrap());
+                        b[off..off + 8].copy_from_slice(&(v + 32.0).to_le_bytes());
+                    }
+                }),
+                false,
+            ),
+            (
+                // 10 coefficients × 4 subintervals → 20 × 2: same record length.
+                "layout",
+                Box::new(|b| {
+                    b[224..228].copy_from_slice(&20u32.to_le_bytes());
+                    b[228..232].copy_from_slice(&2u32.to_le_bytes());
+                }),
+                true,
+            ),
+            ("padding", Box::new(|b| b[300] = 7), true),
+        ];
+        for (what, edit, valid_when_sealed) in &edits {
+            let mut b = orig.clone();
+            edit(&mut b);
+            assert_ne!(b, orig, "{what}");
+            let msg = MoonOrientation::from_bytes(&b, "edited.bin")
+                .unwrap_err()
+                .to_string();
+            assert!(
+                msg.contains("edited.bin") && msg.contains("checksum mismatch"),
+                "{what}: {msg}"
+            );
+            chebyshev_file::seal(&mut b);
+            let r = MoonOrientation::from_bytes(&b, "resealed.bin");
+            assert_eq!(r.is_ok(), *valid_when_sealed, "{what}: {:?}", r.err());
+        }
+        let mut b = orig.clone();
+        b[8..12].copy_from_slice(&1u32.to_le_bytes());
+        let msg = MoonOrientation::from_bytes(&b, "old.bin")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            msg.contains("old.bin") && msg.contains("scripts/extract_ephemeris.py"),
+            "{msg}"
+        );
     }
 }

@@ -14,6 +14,7 @@ use sixdof::environment::ephemeris::Ephemeris;
 use sixdof::environment::gravity::{GravityField, SphericalHarmonicGravity, GEMT1_GFC};
 use sixdof::fmi2::instance::{Instance, LogSink, STATE_FORMAT_VERSION};
 use sixdof::fmi2::variables;
+use sixdof::frames::chebyshev_file;
 use sixdof::math::Vec3;
 use sixdof::sim::scenario::{Scenario, CASES};
 use sixdof::sim::simulation::DataDir;
@@ -140,10 +141,6 @@ pub fn gfc(data: &[u8]) {
 
 // --- ephemeris files ------------------------------------------------------------------------
 
-fn fnv1a64(data: &[u8]) -> u64 {
-    fmi2_export::state::fnv1a64(data)
-}
-
 /// The first two records of the shipped DE405 file with their header (a valid 64-day file).
 fn small_ephemeris() -> &'static [u8] {
     static B: OnceLock<Vec<u8>> = OnceLock::new();
@@ -155,8 +152,7 @@ fn small_ephemeris() -> &'static [u8] {
         let mut b = full[..512 + 2 * rec_len * 8].to_vec();
         b[216..220].copy_from_slice(&2u32.to_le_bytes());
         b[200..208].copy_from_slice(&(start + 2.0 * days).to_le_bytes());
-        let h = fnv1a64(&b[512..]);
-        b[312..320].copy_from_slice(&h.to_le_bytes());
+        chebyshev_file::seal(&mut b);
         Ephemeris::from_bytes(&b, "small").expect("the cut file is valid");
         b
     })
@@ -177,8 +173,7 @@ pub fn ephemeris(data: &[u8]) {
                     b[usize::from(*pos) + 192] = *v;
                 }
             }
-            let h = fnv1a64(&b[512..]);
-            b[312..320].copy_from_slice(&h.to_le_bytes());
+            chebyshev_file::seal(&mut b);
             b
         }
         // Any other edit: the checksum or the record checks must refuse it.
@@ -187,15 +182,13 @@ pub fn ephemeris(data: &[u8]) {
             let changed = b != small_ephemeris();
             let r = Ephemeris::from_bytes(&b, "fuzz.bin");
             if changed && b.len() == small_ephemeris().len() {
-                // A changed record byte is caught by the checksum; a changed header byte by
-                // the checksum field or the header checks — unless it is in the free text
-                // (source name, provenance, padding) or the constants outside the checksum.
+                // Format version 2: the checksum covers every byte of the file, header
+                // (free text, constants, padding) and records alike, so any edit of the same
+                // length is refused.
                 let diff: Vec<usize> = (0..b.len())
                     .filter(|&i| b[i] != small_ephemeris()[i])
                     .collect();
-                if diff.iter().any(|&i| i >= 512) {
-                    assert!(r.is_err(), "record bytes {diff:?} changed and accepted");
-                }
+                assert!(r.is_err(), "bytes {diff:?} changed and accepted");
             }
             return;
         }
