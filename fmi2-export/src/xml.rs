@@ -286,3 +286,32 @@ pub fn content_guid(text_with_placeholder: &str) -> String {
         b & 0xffff_ffff_ffff
     )
 }
+
+/// A model description identified by its content GUID (both FMUs): `write_with_guid` writes the
+/// XML with a given GUID; the GUID is [`content_guid`] of the XML written with
+/// [`GUID_PLACEHOLDER`], computed once, so any change to the interface changes it and nothing
+/// else does.
+pub struct GuidedDescription {
+    write_with_guid: fn(&str) -> String,
+    guid: std::sync::OnceLock<String>,
+}
+
+impl GuidedDescription {
+    pub const fn new(write_with_guid: fn(&str) -> String) -> Self {
+        Self {
+            write_with_guid,
+            guid: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// The GUID.
+    pub fn guid(&self) -> &str {
+        self.guid
+            .get_or_init(|| content_guid(&(self.write_with_guid)(GUID_PLACEHOLDER)))
+    }
+
+    /// The complete `modelDescription.xml`.
+    pub fn xml(&self) -> String {
+        (self.write_with_guid)(self.guid())
+    }
+}

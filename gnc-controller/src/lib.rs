@@ -427,15 +427,16 @@ fn xml_with_guid(guid: &str) -> String {
     xml::write(&md)
 }
 
+static DESCRIPTION: xml::GuidedDescription = xml::GuidedDescription::new(xml_with_guid);
+
 /// The GUID (a hash of the model description, as for `SixDof.fmu`).
 pub fn guid() -> &'static str {
-    static G: OnceLock<String> = OnceLock::new();
-    G.get_or_init(|| xml::content_guid(&xml_with_guid(xml::GUID_PLACEHOLDER)))
+    DESCRIPTION.guid()
 }
 
 /// The complete `modelDescription.xml` of `GncController.fmu`.
 pub fn model_description_xml() -> String {
-    xml_with_guid(guid())
+    DESCRIPTION.xml()
 }
 
 #[cfg(test)]

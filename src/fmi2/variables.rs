@@ -618,16 +618,17 @@ fn xml_with_guid(guid: &str) -> String {
     xml::write(&md)
 }
 
+static DESCRIPTION: xml::GuidedDescription = xml::GuidedDescription::new(xml_with_guid);
+
 /// The GUID: a hash of the model description (variable table, capabilities, units) with a
 /// placeholder GUID, so any change to the interface changes it, and nothing else does.
 pub fn guid() -> &'static str {
-    static G: OnceLock<String> = OnceLock::new();
-    G.get_or_init(|| xml::content_guid(&xml_with_guid(xml::GUID_PLACEHOLDER)))
+    DESCRIPTION.guid()
 }
 
 /// The complete `modelDescription.xml`.
 pub fn model_description_xml() -> String {
-    xml_with_guid(guid())
+    DESCRIPTION.xml()
 }
 
 #[cfg(test)]
