@@ -9,13 +9,9 @@ use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::fmi2::Fmi2Error;
 use fmi::traits::FmiImport;
 use fmi_sys::fmi2::*;
-use fmu_common::{assert_logged, fmu, messages};
+use fmu_common::{assert_logged, fmu, messages, vr};
 use std::ffi::{CStr, CString};
 use std::ptr::{null, null_mut};
-
-fn vr(name: &str) -> u32 {
-    fmu().vr(name).unwrap()
-}
 
 fn instantiated(name: &str) -> InstanceCS {
     let mut inst = fmu().instantiate(name, false).unwrap();

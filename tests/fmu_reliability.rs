@@ -5,28 +5,14 @@
 
 mod fmu_common;
 
-use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::instance::{CoSimulation, Common};
 use fmi::fmi2::Fmi2Res;
 use fmi::traits::FmiStatus;
-use fmu_common::{assert_logged, fmu, messages};
+use fmu_common::{assert_logged, fmu, initialized, messages, vr};
 use sixdof::fmi2::instance::STATE_FORMAT_VERSION;
 use sixdof::fmi2::variables::guid;
 use std::ffi::CString;
 use std::time::Instant;
-
-fn vr(name: &str) -> u32 {
-    fmu().vr(name).unwrap()
-}
-
-fn initialized(name: &str, case: &str) -> InstanceCS {
-    let mut inst = fmu().instantiate(name, false).unwrap();
-    Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();
-    Common::enter_initialization_mode(&mut inst).unwrap();
-    inst.set_string(&[vr("case")], &[CString::new(case).unwrap()])
-        .unwrap();
-    Common::exit_initialization_mode(&mut inst).unwrap();
-    inst
-}
 
 #[test]
 fn a_huge_communication_step_is_refused_at_once() {

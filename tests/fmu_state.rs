@@ -5,22 +5,8 @@ mod fmu_common;
 
 use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
 use fmi::traits::FmiStatus;
-use fmu_common::fmu;
+use fmu_common::{fmu, initialized, vr};
 use std::ffi::CString;
-
-fn vr(name: &str) -> u32 {
-    fmu().vr(name).unwrap()
-}
-
-fn initialized(name: &str, case: &str) -> InstanceCS {
-    let mut inst = fmu().instantiate(name, false).unwrap();
-    Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();
-    Common::enter_initialization_mode(&mut inst).unwrap();
-    inst.set_string(&[vr("case")], &[CString::new(case).unwrap()])
-        .unwrap();
-    Common::exit_initialization_mode(&mut inst).unwrap();
-    inst
-}
 
 fn outputs(inst: &mut InstanceCS) -> Vec<u64> {
     let vrs = fmu().output_vrs().unwrap();

@@ -3,13 +3,16 @@
 //! by the fmu-build crate's own code (included below): the cdylibs with the `fmu-release`
 //! profile against glibc 2.17 (cargo-zigbuild; cargo only rebuilds what changed), every binary
 //! checked, packaged at `<target>/fmu/SixDof.fmu` and `<target>/fmu/GncController.fmu`; and
-//! helpers for the FMU's log messages.
+//! helpers for value references, an instance initialized for a case and the FMU's log
+//! messages.
 #![allow(dead_code)]
 
 #[path = "../../fmu-build/src/lib.rs"]
 pub mod fmu_build;
 
+use fmi::fmi2::instance::{Common, InstanceCS};
 use sixdof::fmi2::master::{self, Fmu, LoggedMessage};
+use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -78,6 +81,23 @@ pub fn fmu() -> &'static Fmu {
     static F: OnceLock<Shared> = OnceLock::new();
     &F.get_or_init(|| Shared(Fmu::load(fmu_path()).expect("loading the FMU")))
         .0
+}
+
+/// The value reference of the dynamics FMU's variable `name`.
+pub fn vr(name: &str) -> u32 {
+    fmu().vr(name).unwrap()
+}
+
+/// A dynamics FMU instance `name` set up at t = 0 and initialized for `case` (the `case`
+/// string set in initialization mode).
+pub fn initialized(name: &str, case: &str) -> InstanceCS {
+    let mut inst = fmu().instantiate(name, false).unwrap();
+    Common::setup_experiment(&mut inst, None, 0.0, None).unwrap();
+    Common::enter_initialization_mode(&mut inst).unwrap();
+    inst.set_string(&[vr("case")], &[CString::new(case).unwrap()])
+        .unwrap();
+    Common::exit_initialization_mode(&mut inst).unwrap();
+    inst
 }
 
 /// Messages the FMU logged for the instance `name` so far.
