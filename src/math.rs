@@ -211,6 +211,56 @@ pub fn max_abs_diff(a: &Mat3, b: &Mat3) -> f64 {
     (a - b).abs().max()
 }
 
+/// Σ c_k T_k(x) by Clenshaw's recurrence, the degree-0 coefficient added last: for a large
+/// c_0 (the lunar ψ ≈ 5 000 rad) the small terms are summed first, at full precision. The one
+/// Chebyshev evaluator of the crate: the SPK reader (`environment::spice::spk`), the libration
+/// angles (`frames::moon_orientation`) and the compact ephemeris (`environment::ephemeris`).
+#[inline]
+pub fn clenshaw(c: &[f64], x: f64) -> f64 {
+    let two_x = 2.0 * x;
+    let (mut b1, mut b2) = (0.0, 0.0);
+    for &ck in c[1..].iter().rev() {
+        let b0 = ck + two_x * b1 - b2;
+        (b1, b2) = (b0, b1);
+    }
+    (x * b1 - b2) + c[0]
+}
+
+/// [`clenshaw`] of three series at once (the same operations per series, so the same
+/// result; interleaved, the three recurrences run in parallel in the CPU).
+#[inline]
+pub fn clenshaw3(c: [&[f64]; 3], x: f64) -> [f64; 3] {
+    let two_x = 2.0 * x;
+    let (mut b1, mut b2) = ([0.0; 3], [0.0; 3]);
+    // Zipped iterators: no index bounds checks in the loop.
+    let it = c[0][1..].iter().zip(&c[1][1..]).zip(&c[2][1..]).rev();
+    for ((&kx, &ky), &kz) in it {
+        let b0 = [
+            kx + two_x * b1[0] - b2[0],
+            ky + two_x * b1[1] - b2[1],
+            kz + two_x * b1[2] - b2[2],
+        ];
+        (b1, b2) = (b0, b1);
+    }
+    [
+        (x * b1[0] - b2[0]) + c[0][0],
+        (x * b1[1] - b2[1]) + c[1][0],
+        (x * b1[2] - b2[2]) + c[2][0],
+    ]
+}
+
+/// d/dx Σ c_k T_k(x) = Σ_{k≥1} k c_k U_{k−1}(x), by Clenshaw's recurrence for the U series.
+#[inline]
+pub fn clenshaw_derivative(c: &[f64], x: f64) -> f64 {
+    let two_x = 2.0 * x;
+    let (mut b1, mut b2) = (0.0, 0.0);
+    for k in (1..c.len()).rev() {
+        let b0 = k as f64 * c[k] + two_x * b1 - b2;
+        (b1, b2) = (b0, b1);
+    }
+    b1
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -9,7 +9,7 @@
 
 use crate::frames::chebyshev_file::{self, ContainerError};
 use crate::frames::time::{JD_J2000, SECONDS_PER_DAY};
-use crate::math::{rot_x, rot_z, Mat3, Vec3};
+use crate::math::{clenshaw, clenshaw_derivative, rot_x, rot_z, Mat3, Vec3};
 use std::path::Path;
 
 const MAGIC: [u8; 8] = *b"SXLIBR\x00\x01";
@@ -76,28 +76,11 @@ pub struct MoonOrientation {
     coeffs: Vec<f64>,
 }
 
-/// Clenshaw sum of `Σ c_j T_j(x)` and of its derivative in x, the degree-0 coefficient added
-/// last (it carries ψ's magnitude; the small terms keep their own precision until then).
+/// The series' value and its derivative in x, each by Clenshaw's recurrence (the value's
+/// degree-0 coefficient added last: it carries ψ's magnitude).
 #[inline]
-fn clenshaw(c: &[f64], x: f64) -> (f64, f64) {
-    let n = c.len();
-    let two_x = 2.0 * x;
-    // Value: b_k = c_k + 2x b_{k+1} − b_{k+2}; f = c_0 + x b_1 − b_2.
-    let (mut b1, mut b2) = (0.0, 0.0);
-    for &ck in c[1..].iter().rev() {
-        let b0 = ck + two_x * b1 - b2;
-        (b2, b1) = (b1, b0);
-    }
-    let value = c[0] + (x * b1 - b2);
-    // Derivative: T_j' = j U_{j−1}; Σ j c_j U_{j−1}(x) by the U recurrence (same form).
-    let (mut d1, mut d2) = (0.0, 0.0);
-    for j in (1..n).rev() {
-        let d0 = j as f64 * c[j] + two_x * d1 - d2;
-        (d2, d1) = (d1, d0);
-    }
-    // Σ_{k≥0} a_k U_k with a_k = (k+1) c_{k+1}: the recurrence ran from a_{n−2} down to a_0
-    // (shifted by one), so the sum is d1 (U_0 = 1, U_1 = 2x: the same Clenshaw closure).
-    (value, d1)
+fn clenshaw_with_derivative(c: &[f64], x: f64) -> (f64, f64) {
+    (clenshaw(c, x), clenshaw_derivative(c, x))
 }
 
 impl MoonOrientation {
@@ -196,9 +179,9 @@ impl MoonOrientation {
         let base = i * self.record_len + 2 + k * 3 * n;
         let c = &self.coeffs[base..base + 3 * n];
         let dxdt = 2.0 / sub_s;
-        let (phi, dphi) = clenshaw(&c[..n], x);
-        let (theta, dtheta) = clenshaw(&c[n..2 * n], x);
-        let (psi, dpsi) = clenshaw(&c[2 * n..], x);
+        let (phi, dphi) = clenshaw_with_derivative(&c[..n], x);
+        let (theta, dtheta) = clenshaw_with_derivative(&c[n..2 * n], x);
+        let (psi, dpsi) = clenshaw_with_derivative(&c[2 * n..], x);
         Ok(LibrationAngles {
             phi_rad: phi,
             theta_rad: theta,
@@ -235,7 +218,7 @@ mod tests {
                 u.push(2.0 * x * u[k - 1] - u[k - 2]);
             }
             let deriv: f64 = (1..c.len()).map(|j| c[j] * j as f64 * u[j - 1]).sum();
-            let (v, d) = clenshaw(&c, x);
+            let (v, d) = clenshaw_with_derivative(&c, x);
             assert!((v - direct).abs() < 1e-15, "{x}: {v} vs {direct}");
             assert!((d - deriv).abs() < 1e-14, "{x}: {d} vs {deriv}");
         }
