@@ -55,8 +55,8 @@
 //!
 //! Times are seconds since J2000 in f64; the offset into a record is formed by exact
 //! subtraction of record boundaries (multiples of 43 200 s), so the Chebyshev argument keeps
-//! full precision. Against jplephem the reader agrees to 6e-5 m (Sun, two ulp of its
-//! 1.5e11 m coordinates) and 2e-7 m (Moon), velocities to 1e-11 m/s (see
+//! full precision. Against jplephem the reader agrees to 3.1e-5 m (Sun, one ulp of its
+//! 1.5e11 m coordinates; DE421 6.1e-5 m) and 1.2e-7 m (Moon), velocities to 1e-11 m/s (see
 //! `tests/data/ephemeris_jplephem_de405.csv`, `scripts/check_ephemeris_jplephem.py`).
 //! [`Ephemeris::geocentric_sun_moon_j2000`] takes ≈ 0.3 µs and does not allocate.
 
@@ -380,36 +380,26 @@ impl Ephemeris {
     }
 
     /// Position (km) and, when `VEL`, velocity (km/day; zero otherwise) of `body` at `t` from
-    /// record `i`. The derivative recurrences cost as much as the position's, so callers that
-    /// need positions only skip them.
+    /// record `i`. The derivative recurrence costs as much as the position's, so callers that
+    /// need positions only skip it.
+    ///
+    /// The sums are Clenshaw's, degree 0 last ([`crate::math::clenshaw3`], shared with the SPK
+    /// and libration readers). Until issue 19's review this reader had its own forward
+    /// recurrence (T_j and T_j' by their three-term recurrences, accumulated from degree 0).
+    /// Measured on the change (200 000 epochs over each file): the two differ by at most
+    /// 7.0e-7 m (Sun), 1.2e-4 m (EMB, 4 ulp of its 1.5e8 km coordinates) and 2.9e-7 m (Moon);
+    /// against jplephem Clenshaw is the closer (DE405 Sun 3.1e-5 m against 6.1e-5 m, DE421 Sun
+    /// 6.1e-5 against 9.2e-5 m, Moon 1.2e-7 against 1.8e-7 m); every Earth case CSV is
+    /// bit-identical, the lunar CC08/CC08A positions move by at most 1.1e-7/8.7e-7 m after 7
+    /// days; case 7B costs 0.8 % more instructions (callgrind, 1 800 s).
     #[inline]
     fn eval_record<const VEL: bool>(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
         let ([cx, cy, cz], x, sub_s) = self.segment(i, &self.bodies[body as usize], t);
-        let n = cx.len();
-        // One pass over the degrees: T_j(x) and T_j'(x) by their recurrences, accumulated for
-        // the three axes at once (no arrays, no allocation).
-        let mut pos = [cx[0] + cx[1] * x, cy[0] + cy[1] * x, cz[0] + cz[1] * x];
-        let mut vel = [cx[1], cy[1], cz[1]];
-        let (mut t_prev, mut t_cur) = (1.0, x);
-        let (mut d_prev, mut d_cur) = (0.0, 1.0);
-        let two_x = 2.0 * x;
-        for j in 2..n {
-            let t_next = two_x * t_cur - t_prev;
-            pos[0] += cx[j] * t_next;
-            pos[1] += cy[j] * t_next;
-            pos[2] += cz[j] * t_next;
-            if VEL {
-                let d_next = two_x * d_cur + 2.0 * t_cur - d_prev;
-                vel[0] += cx[j] * d_next;
-                vel[1] += cy[j] * d_next;
-                vel[2] += cz[j] * d_next;
-                (d_prev, d_cur) = (d_cur, d_next);
-            }
-            (t_prev, t_cur) = (t_cur, t_next);
-        }
+        let pos = crate::math::clenshaw3([cx, cy, cz], x);
         if !VEL {
             return (Vec3::from(pos), Vec3::zeros());
         }
+        let vel = [cx, cy, cz].map(|c| crate::math::clenshaw_derivative(c, x));
         let dxdt_per_day = 2.0 * SECONDS_PER_DAY / sub_s;
         (Vec3::from(pos), Vec3::from(vel) * dxdt_per_day)
     }
