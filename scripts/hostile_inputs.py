@@ -16,6 +16,7 @@ Prints one line per attempt and the table (tried / clean / silent / crash / hang
 import argparse
 import os
 import resource
+import struct
 import subprocess
 import sys
 import tempfile
@@ -85,15 +86,92 @@ def cli_attempts(sixdof, tmp):
     for src in ["/dev/zero", "/dev/urandom", fifo, tmp, "/proc/self/mem"]:
         a.append(("files", f"--scenario {src}", ["run", "--scenario", src, "--out", out("f.csv")], "error"))
     a.append(("files", "--compare /dev/zero", valid + ["--out", out("c.csv"), "--compare", "/dev/zero"], "error"))
+    # The edited GEM-T1 file must be the one the run reads: case 3B's scenario with
+    # `field = "earth_GEMT1.gfc"` (case 3B itself reads GGM05C, so an edited GEM-T1 beside it
+    # was refused only because GGM05C was missing from the folder). The valid copy is the
+    # control.
+    text_3b = subprocess.run([sixdof, "show", "3B"], capture_output=True, text=True, check=True).stdout
+    assert '"earth_GGM05C.gfc"' in text_3b
+    gem_toml = out("3B-gemt1.toml")
+    with open(gem_toml, "w") as f:
+        f.write(text_3b.replace('"earth_GGM05C.gfc"', '"earth_GEMT1.gfc"'))
+    fields = {"valid copy": gem, **fields}
     for name, body in fields.items():
         d = os.path.join(gfc_dir, name.replace(" ", "_"))
         os.makedirs(d)
         with open(os.path.join(d, "earth_GEMT1.gfc"), "w") as f:
             f.write(body)
-        a.append(("gravity file", name, ["--data-dir", d, "run", "--case", "3B", "--duration", "600", "--quiet", "--out", out("g.csv")], "error"))
+        expect = "ok" if name == "valid copy" else "error"
+        a.append(("gravity file", name, ["--data-dir", d, "run", "--scenario", gem_toml, "--duration", "600", "--quiet", "--out", out("g.csv")], expect))
+    a += ephemeris_attempts(out)
     for key, val in [("ap", "1e308"), ("ap", "-1"), ("f107", "-1"), ("f107_avg", "300"), ("f107", "nan")]:
         p = scenario(f"met-{key}-{val}.toml", lambda t: t + f'\n[atmosphere]\nmodel = "met"\n{key} = {val}\n')
         a.append(("MET inputs", f"{key} = {val}", ["run", "--scenario", p, "--out", out("m.csv"), "--duration", "600"], "error"))
+    return a
+
+
+def fnv1a64(data):
+    h = 0xCBF29CE484222325
+    for b in data:
+        h = ((h ^ b) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def ephemeris_attempts(out):
+    """Edited compact ephemeris and libration files (issue 19: the header inside the checksum),
+    each alone in a data folder with what its case needs; the unedited copy is the control."""
+    data = os.path.join(os.path.dirname(__file__), "..", "data")
+    de405 = open(os.path.join(data, "de405_1990_2060.bin"), "rb").read()
+    lib = open(os.path.join(data, "de421_librations_2024_2031.bin"), "rb").read()
+
+    def f64(b, off, v):
+        b = bytearray(b)
+        struct.pack_into("<d", b, off, v)
+        return bytes(b)
+
+    def version1(b):
+        # A genuine version-1 file: version field 1, the hash of the records only.
+        b = bytearray(b)
+        struct.pack_into("<I", b, 8, 1)
+        struct.pack_into("<Q", b, 312, fnv1a64(b[512:]))
+        return bytes(b)
+
+    (start, end) = struct.unpack_from("<dd", de405, 192)
+    eph = {
+        "valid copy": de405,
+        "EMRAT edited, old checksum": f64(de405, 272, 81.3006),
+        "AU edited, old checksum": f64(de405, 264, 149597870.7),
+        "GMB edited, old checksum": f64(de405, 288, struct.unpack_from("<d", de405, 288)[0] * 1.000001),
+        "window moved, old checksum": f64(f64(de405, 192, start + 32.0), 200, end + 32.0),
+        "provenance edited": de405[:40] + b"X" + de405[41:],
+        "version 1 (old format)": version1(de405),
+        "records cut": de405[:-8],
+    }
+    a = []
+    for name, body in eph.items():
+        d = out("eph_" + name.replace(" ", "_").replace(",", ""))
+        os.makedirs(d)
+        with open(os.path.join(d, "de405_1990_2060.bin"), "wb") as f:
+            f.write(body)
+        expect = "ok" if name == "valid copy" else "error"
+        args = ["--data-dir", d, "run", "--case", "4", "--duration", "600", "--quiet", "--out", out("e.csv")]
+        a.append(("ephemeris", name, args, expect))
+    librations = {
+        "valid copy": lib,
+        "DENUM edited, old checksum": f64(lib, 264, 440.0),
+        "version 1 (old format)": version1(lib),
+    }
+    grail = open(os.path.join(data, "moon_GRAIL150.gfc"), "rb").read()
+    for name, body in librations.items():
+        d = out("lib_" + name.replace(" ", "_").replace(",", ""))
+        os.makedirs(d)
+        with open(os.path.join(d, "de421_librations_2024_2031.bin"), "wb") as f:
+            f.write(body)
+        with open(os.path.join(d, "moon_GRAIL150.gfc"), "wb") as f:
+            f.write(grail)
+        expect = "ok" if name == "valid copy" else "error"
+        args = ["--data-dir", d, "run", "--case", "CC04", "--duration", "600", "--quiet", "--out", out("l.csv")]
+        a.append(("librations", name, args, expect))
     return a
 
 
