@@ -216,20 +216,37 @@ impl SphericalHarmonicGravity {
 
     /// Total acceleration (m/s², Earth-fixed) at the Earth-fixed position `r_m`.
     pub fn acceleration(&mut self, r_m: &Vec3) -> Vec3 {
-        self.eval::<false>(r_m).acceleration
+        self.dispatch::<false>(r_m).acceleration
     }
 
     /// Potential and acceleration.
     pub fn evaluate(&mut self, r_m: &Vec3) -> GravitySample {
-        self.eval::<false>(r_m)
+        self.dispatch::<false>(r_m)
     }
 
     /// Potential, acceleration and gravity-gradient tensor.
     pub fn evaluate_with_gradient(&mut self, r_m: &Vec3) -> GravitySample {
-        self.eval::<true>(r_m)
+        self.dispatch::<true>(r_m)
     }
 
-    fn eval<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
+    /// The kernel for this evaluator's size: square fields of the small degrees the cases use
+    /// get a copy compiled for their degree (every loop bound a constant, so the loops unroll
+    /// and the table indexing needs no checks); any other size runs the general one. Both are
+    /// the same arithmetic in the same order: the results are bit-identical.
+    #[inline]
+    fn dispatch<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
+        if self.degree == self.order {
+            match self.degree {
+                4 => return self.eval::<GRAD, 4>(r_m),
+                8 => return self.eval::<GRAD, 8>(r_m),
+                _ => {}
+            }
+        }
+        self.eval::<GRAD, 0>(r_m)
+    }
+
+    /// `D > 0`: the kernel for degree = order = `D` (the caller checked); `D = 0`: any size.
+    fn eval<const GRAD: bool, const D: usize>(&mut self, r_m: &Vec3) -> GravitySample {
         let r2 = r_m.norm_squared();
         let r = r2.sqrt();
         let sh = r_m / r;
@@ -244,11 +261,21 @@ impl SphericalHarmonicGravity {
         let mut shh = [0.0f64; 5]; // ss, st, su, tu, uu (tt = −ss)
 
         if self.degree >= 2 {
-            let nn = self.nn;
+            // Column length, columns of the recursion (m ≤ mmax), orders of the sums; for a
+            // square degree-D field mmax = min(D + 2, D) = D.
+            let (nn, n_cols, n_orders) = if D > 0 {
+                (D + 1, D + 1, D + 1)
+            } else {
+                (self.nn, self.rec.len() / self.nn, self.coef.len() / self.nn)
+            };
             let (urho, rho2) = (u * rho, rho * rho);
+            // Tables cut to their used lengths (constants when D > 0).
+            let p = &mut self.p[..(n_cols + 2) * nn];
+            let rec = &self.rec[..n_cols * nn];
+            let coef = &self.coef[..n_orders * nn];
             // Columns of ρⁿ Ā_nm: sectoral start, then the recursion in n.
             let mut sect = 1.0;
-            let cols = self.p.chunks_exact_mut(nn).zip(self.rec.chunks_exact(nn));
+            let cols = p.chunks_exact_mut(nn).zip(rec.chunks_exact(nn));
             for (m, (col, rec)) in cols.enumerate() {
                 if m > 0 {
                     sect *= self.diag[m] * rho;
@@ -270,11 +297,12 @@ impl SphericalHarmonicGravity {
             let (mut rm1, mut im1) = (0.0, 0.0); // m − 1
             let (mut rm2, mut im2) = (0.0, 0.0); // m − 2
             let mut mf = 0.0f64;
-            for (m, kcol) in self.coef.chunks_exact(nn).enumerate() {
+            let p = &*p;
+            for (m, kcol) in coef.chunks_exact(nn).enumerate() {
                 let lo = m.max(2);
-                let c0 = &self.p[m * nn + lo..(m + 1) * nn];
-                let c1 = &self.p[(m + 1) * nn + lo..(m + 2) * nn];
-                let c2 = &self.p[(m + 2) * nn + lo..(m + 3) * nn];
+                let c0 = &p[m * nn + lo..(m + 1) * nn];
+                let c1 = &p[(m + 1) * nn + lo..(m + 2) * nn];
+                let c2 = &p[(m + 2) * nn + lo..(m + 3) * nn];
                 // Lane j accumulates Σ_n ρⁿ Ā_{n,m+k} · coef[j], k = 0, 1, 2 by lane group.
                 let mut acc = [0.0f64; N_LANES];
                 let lanes = if GRAD { N_LANES } else { N_LANES_ACC };
