@@ -1197,14 +1197,15 @@ impl Models {
             || (self.continuous && self.atmosphere.is_some());
         // Precession–nutation epoch of this call: the memo is valid across steps within it.
         let pn_epoch = self.earth.pn_epoch_t_sim(ctx.t_step);
-        let memo = scratch
-            .time_memo
-            .iter()
-            .flatten()
-            .find(|m| m.t == t && m.pn_epoch == pn_epoch && m.earth.is_some() >= need_earth)
-            .copied();
-        let memo = match memo {
-            Some(m) => m,
+        // The memo entry is used in place (it is ~300 bytes: copying it per call cost more
+        // than the lookup).
+        let held = scratch.time_memo.iter().position(|m| {
+            m.as_ref().is_some_and(|m| {
+                m.t == t && m.pn_epoch == pn_epoch && m.earth.is_some() >= need_earth
+            })
+        });
+        let slot = match held {
+            Some(i) => i,
             None => {
                 let m = TimeMemo {
                     t,
@@ -1218,12 +1219,20 @@ impl Models {
                     }),
                     moon: None,
                 };
-                scratch.time_memo[scratch.memo_next] = Some(m);
-                scratch.memo_next = 1 - scratch.memo_next;
-                m
+                let i = scratch.memo_next;
+                scratch.time_memo[i] = Some(m);
+                scratch.memo_next = 1 - i;
+                i
             }
         };
-        let earth = if need_earth { memo.earth } else { None };
+        let memo = scratch.time_memo[slot]
+            .as_ref()
+            .expect("slot found or filled above");
+        let earth = if need_earth {
+            memo.earth.as_ref()
+        } else {
+            None
+        };
         if let Some(e) = &earth {
             ev.t_j2000_to_fixed = Some(e.t_j2000_to_fixed);
             ev.gast_rad = e.gast_rad;
@@ -1258,10 +1267,19 @@ impl Models {
                 grav += third_body_accel(r, moon_m, self.gm_moon);
             }
         }
-        let t_body = state.t_j2000_to_body();
-        let force_j2000 = t_body.transpose() * ctx.force_body_n + ctx.force_j2000_n;
+        // The body-to-J2000 rotation only where a body-axes force or a torque model needs it:
+        // a zero body force rotates to zero, and adding that zero to the J2000 force leaves it
+        // unchanged, so skipping the rotation gives the same bits.
+        let t_body = (self.gg_torque.is_some() || ctx.force_body_n != Vec3::zeros())
+            .then(|| state.t_j2000_to_body());
+        let force_j2000 = match &t_body {
+            Some(tb) if ctx.force_body_n != Vec3::zeros() => {
+                tb.transpose() * ctx.force_body_n + ctx.force_j2000_n
+            }
+            _ => ctx.force_j2000_n,
+        };
         let mut nongrav = force_j2000 / self.mp.mass_kg;
-        let air = match (&self.atmosphere, self.continuous, &earth) {
+        let air = match (&self.atmosphere, self.continuous, earth) {
             (Some(atm), true, Some(e)) => Some(
                 air_state(
                     atm,
@@ -1284,9 +1302,9 @@ impl Models {
         }
         ev.air = air;
         let mut torque = ctx.torque_body_nm;
-        if self.gg_torque.is_some() {
+        if let Some(t_body) = t_body.filter(|_| self.gg_torque.is_some()) {
             // The central-field tensor has the closed form of the spherical torque.
-            torque += match (gradient_fixed, &earth) {
+            torque += match (gradient_fixed, earth) {
                 (Some(g), Some(e)) => {
                     let tb_f = t_body * e.t_j2000_to_fixed.transpose();
                     crate::environment::gravity_torque::tensor_torque(
