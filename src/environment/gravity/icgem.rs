@@ -233,8 +233,17 @@ impl GravityField {
             CoefficientErrors::CalibratedAndFormal => 4,
         };
         let mut last_data_line = head_line;
+        // One token buffer for all lines (a 360×360 file has 65 000 of them). ASCII lines
+        // without a vertical tab, where ASCII and Unicode whitespace are the same characters,
+        // take the cheaper ASCII splitter; the tokens are the same.
+        let mut toks: Vec<&str> = Vec::with_capacity(8);
         for (ln, raw) in lines {
-            let toks: Vec<&str> = raw.split_whitespace().collect();
+            toks.clear();
+            if raw.bytes().all(|b| b.is_ascii() && b != 0x0B) {
+                toks.extend(raw.split_ascii_whitespace());
+            } else {
+                toks.extend(raw.split_whitespace());
+            }
             let Some(&key) = toks.first() else { continue };
             last_data_line = ln;
             match key {
