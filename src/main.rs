@@ -34,6 +34,84 @@ enum Command {
     Run(RunArgs),
     /// Run every case and compare with every reference the project has.
     Verify(VerifyArgs),
+    /// Cost of one spherical-harmonics evaluation against the degree (CPU time per call; square
+    /// fields of the given file, with and without the gradient tensor).
+    Bench {
+        /// Gravity field file in the data directory.
+        #[arg(long, default_value = "earth_GGM05C.gfc")]
+        field: String,
+        /// Degrees, comma-separated.
+        #[arg(long, default_value = "2,4,8,16,36,70,120,360", value_delimiter = ',')]
+        degrees: Vec<usize>,
+        /// Evaluations per degree and kind: the largest degree's count, scaled up by the
+        /// ratio of terms for the smaller ones (capped at 2 000 000).
+        #[arg(long, default_value_t = 200)]
+        iterations: u64,
+    },
+}
+
+/// CPU time of this process, s (the steady measure on a loaded machine; wall time is not).
+fn process_cpu_s() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid timespec for the call to write.
+    unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+/// `sixdof bench`: the harmonics cost curve (the README's table).
+fn bench(data: &DataDir, field: &str, degrees: &[usize], iterations: u64) -> Result<()> {
+    use sixdof::environment::gravity::{GravityField, SphericalHarmonicGravity};
+    let path = data.file(field);
+    let f = GravityField::from_gfc_file(&path)
+        .with_context(|| format!("reading {}", path.display()))?;
+    // Station-like Earth-fixed point (≈ 350 km altitude, 51° latitude).
+    let r = sixdof::math::Vec3::new(-4_292_653.41, 955_168.47, 5_139_356.57)
+        * (f.radius_m / 6_378_136.3);
+    let top = degrees.iter().copied().max().unwrap_or(2) as f64;
+    println!(
+        "{}: CPU time per evaluation (best of 3 batches)",
+        path.display()
+    );
+    println!(
+        "{:>7} {:>10} {:>16} {:>22}",
+        "degree", "calls", "acceleration", "acceleration + tensor"
+    );
+    for &n in degrees {
+        let mut sh = SphericalHarmonicGravity::new(&f, n, n)
+            .with_context(|| format!("degree {n} of {}", path.display()))?;
+        let calls = ((iterations as f64 * (top / n as f64).powi(2)) as u64).clamp(1, 2_000_000);
+        let mut time = |grad: bool| {
+            let mut best = f64::INFINITY;
+            for _ in 0..3 {
+                let c0 = process_cpu_s();
+                for _ in 0..calls {
+                    let x = std::hint::black_box(&r);
+                    if grad {
+                        std::hint::black_box(sh.evaluate_with_gradient(x));
+                    } else {
+                        std::hint::black_box(sh.acceleration(x));
+                    }
+                }
+                best = best.min((process_cpu_s() - c0) / calls as f64);
+            }
+            best
+        };
+        let (a, g) = (time(false), time(true));
+        let fmt = |s: f64| {
+            if s < 1e-6 {
+                format!("{:.1} ns", s * 1e9)
+            } else if s < 1e-3 {
+                format!("{:.2} µs", s * 1e6)
+            } else {
+                format!("{:.3} ms", s * 1e3)
+            }
+        };
+        println!("{n:>7} {calls:>10} {:>16} {:>22}", fmt(a), fmt(g));
+    }
+    Ok(())
 }
 
 #[derive(clap::Args)]
@@ -536,6 +614,11 @@ fn main() {
             .map_err(anyhow::Error::from),
         Command::Run(args) => install_signal_handlers().and_then(|sig| run(args, &data, sig)),
         Command::Verify(args) => verify(args, &data),
+        Command::Bench {
+            field,
+            degrees,
+            iterations,
+        } => bench(&data, &field, &degrees, iterations),
     };
     if let Err(e) = result {
         // One line: the chain of causes joined (anyhow's alternate form).
