@@ -145,7 +145,9 @@ def mrp_from_quaternion(q):
 
 
 def run_basilisk(grav_csv, r0, v0, sigma0, omega0, inertia, mass, pole_ra, pole_dec, lst0, rate,
-                 duration):
+                 duration, record_s=None):
+    """One Basilisk run; with `record_s`, also the Earth-relative positions every `record_s`
+    seconds (recorders of the spacecraft and planet messages, run after the dynamics)."""
     from Basilisk.simulation import planetEphemeris, spacecraft, svIntegrators
     from Basilisk.utilities import SimulationBaseClass, macros, simIncludeGravBody
 
@@ -190,6 +192,12 @@ def run_basilisk(grav_csv, r0, v0, sigma0, omega0, inertia, mass, pole_ra, pole_
 
     sim.AddModelToTask("task", ephem, 100)  # the planet state first, then the dynamics
     sim.AddModelToTask("task", sc, 50)
+    recorders = None
+    if record_s:
+        recorders = (sc.scStateOutMsg.recorder(macros.sec2nano(record_s)),
+                     ephem.planetOutMsgs[0].recorder(macros.sec2nano(record_s)))
+        for rec in recorders:
+            sim.AddModelToTask("task", rec, 10)
     sim.InitializeSimulation()
     sim.ConfigureStopTime(macros.sec2nano(duration))
     setup = time.perf_counter() - t_setup
@@ -199,7 +207,13 @@ def run_basilisk(grav_csv, r0, v0, sigma0, omega0, inertia, mass, pole_ra, pole_
     st = sc.scStateOutMsg.read()
     pl = ephem.planetOutMsgs[0].read()
     r_rel = np.array(st.r_BN_N) - np.array(pl.PositionVector)
+    rows = None
+    if recorders:
+        sc_rec, pl_rec = recorders
+        rows = list(zip(np.array(sc_rec.times()) * 1e-9,
+                        np.array(sc_rec.r_BN_N) - np.array(pl_rec.PositionVector)))
     return {
+        "rows": rows,
         "setup_s": setup,
         "run_s": run,
         "cpu_s": cpu,
