@@ -146,7 +146,7 @@ def main():
               f"   ratio Basilisk / sixdof 3B: {b / results['3B']:.1f}x (goal ≥ 15x)")
     print("distance from the JEOD 3B reference rows (largest |r - r_ref| over the rows present):")
     for k, (d, n) in dist.items():
-        print(f"  {k:18s} {d:10.4f} m over {n} rows")
+        print(f"  {k:18s} {d:10.3e} m over {n} rows")
 
 
 if __name__ == "__main__":
