@@ -116,7 +116,10 @@ fn axpy(y: &State, k: &State, h: f64) -> State {
 }
 
 fn cpu_seconds() -> f64 {
-    let mut ts = libc_timespec { tv_sec: 0, tv_nsec: 0 };
+    let mut ts = libc_timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
     // CLOCK_PROCESS_CPUTIME_ID = 2 on Linux.
     unsafe { clock_gettime(2, &mut ts) };
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
