@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{f6ea2485-f189-22d3-8cab-f80109562c10}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SixDof" guid="{2d0106b3-493c-dc09-d9b0-60c88b592cbe}" description="Verified 6-DOF spacecraft dynamics of the NESC orbital check cases" version="0.1.0" generationTool="sixdof 0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SixDof" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="1">
@@ -13,6 +13,9 @@
     </Unit>
     <Unit name="m/s">
       <BaseUnit m="1" s="-1"/>
+    </Unit>
+    <Unit name="m2">
+      <BaseUnit m="2"/>
     </Unit>
     <Unit name="m/s2">
       <BaseUnit m="1" s="-2"/>
@@ -152,8 +155,104 @@
     <ScalarVariable name="drag" valueReference="53" description="Aerodynamic drag (needs the scenario's atmosphere) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
     </ScalarVariable>
+    <ScalarVariable name="dragCoefficient" valueReference="31" description="Drag coefficient Cd (needs drag on) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="dragArea_m2" valueReference="32" description="Drag reference area (needs drag on) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="metF107" valueReference="33" description="MET atmosphere: solar flux F10.7, solar flux units (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="128.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="metF107Avg" valueReference="34" description="MET atmosphere: 81-day mean of F10.7, solar flux units (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="128.8"/>
+    </ScalarVariable>
+    <ScalarVariable name="metAp" valueReference="35" description="MET atmosphere: geomagnetic index Ap (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="15.7"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialQuaternionEiToBody_W" valueReference="60" description="Initial attitude quaternion J2000 to body (Hamilton, scalar first), W; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.23681063652375572"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialQuaternionEiToBody_X" valueReference="61" description="Initial attitude quaternion J2000 to body (Hamilton, scalar first), X; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="-0.7173117043670278"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialQuaternionEiToBody_Y" valueReference="62" description="Initial attitude quaternion J2000 to body (Hamilton, scalar first), Y; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="0.6140880728910786"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialQuaternionEiToBody_Z" valueReference="63" description="Initial attitude quaternion J2000 to body (Hamilton, scalar first), Z; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1" start="-0.22864925090672145"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialBodyRateWrtEi_deg_s_X" valueReference="64" description="Initial body angular velocity w.r.t. J2000, body axes, X, deg/s (rate mode inertial-body; the other components keep the scenario's initial rate) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg/s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialBodyRateWrtEi_deg_s_Y" valueReference="65" description="Initial body angular velocity w.r.t. J2000, body axes, Y, deg/s (rate mode inertial-body; the other components keep the scenario's initial rate) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg/s" start="-0.06499944198233777"/>
+    </ScalarVariable>
+    <ScalarVariable name="initialBodyRateWrtEi_deg_s_Z" valueReference="66" description="Initial body angular velocity w.r.t. J2000, body axes, Z, deg/s (rate mode inertial-body; the other components keep the scenario's initial rate) (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="deg/s" start="0"/>
+    </ScalarVariable>
     <ScalarVariable name="internalLoads" valueReference="59" description="Apply the scenario's scheduled loads internally; false drops them so a master applies them through the inputs" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="load0Value_X" valueReference="200" description="Scheduled load loads[0] of the scenario: value X (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load0Value_Y" valueReference="201" description="Scheduled load loads[0] of the scenario: value Y (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load0Value_Z" valueReference="202" description="Scheduled load loads[0] of the scenario: value Z (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load0Start_s" valueReference="203" description="Scheduled load loads[0] of the scenario: start time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load0End_s" valueReference="204" description="Scheduled load loads[0] of the scenario: end time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load1Value_X" valueReference="210" description="Scheduled load loads[1] of the scenario: value X (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load1Value_Y" valueReference="211" description="Scheduled load loads[1] of the scenario: value Y (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load1Value_Z" valueReference="212" description="Scheduled load loads[1] of the scenario: value Z (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load1Start_s" valueReference="213" description="Scheduled load loads[1] of the scenario: start time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load1End_s" valueReference="214" description="Scheduled load loads[1] of the scenario: end time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load2Value_X" valueReference="220" description="Scheduled load loads[2] of the scenario: value X (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load2Value_Y" valueReference="221" description="Scheduled load loads[2] of the scenario: value Y (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load2Value_Z" valueReference="222" description="Scheduled load loads[2] of the scenario: value Z (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load2Start_s" valueReference="223" description="Scheduled load loads[2] of the scenario: start time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load2End_s" valueReference="224" description="Scheduled load loads[2] of the scenario: end time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load3Value_X" valueReference="230" description="Scheduled load loads[3] of the scenario: value X (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load3Value_Y" valueReference="231" description="Scheduled load loads[3] of the scenario: value Y (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load3Value_Z" valueReference="232" description="Scheduled load loads[3] of the scenario: value Z (N or N.m in the load's frame); setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load3Start_s" valueReference="233" description="Scheduled load loads[3] of the scenario: start time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="load3End_s" valueReference="234" description="Scheduled load loads[3] of the scenario: end time, s; setting it on a scenario with fewer loads is an error (overrides the scenario when set)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="forceBody_N_X" valueReference="100" description="External force through the CoM, body X" causality="input" variability="continuous">
       <Real unit="N" start="0"/>
@@ -350,38 +449,6 @@
   </ModelVariables>
   <ModelStructure>
     <Outputs>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
       <Unknown index="75"/>
       <Unknown index="76"/>
       <Unknown index="77"/>
@@ -405,40 +472,40 @@
       <Unknown index="95"/>
       <Unknown index="96"/>
       <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="43"/>
-      <Unknown index="44"/>
-      <Unknown index="45"/>
-      <Unknown index="46"/>
-      <Unknown index="47"/>
-      <Unknown index="48"/>
-      <Unknown index="49"/>
-      <Unknown index="50"/>
-      <Unknown index="51"/>
-      <Unknown index="52"/>
-      <Unknown index="53"/>
-      <Unknown index="54"/>
-      <Unknown index="55"/>
-      <Unknown index="56"/>
-      <Unknown index="57"/>
-      <Unknown index="58"/>
-      <Unknown index="59"/>
-      <Unknown index="60"/>
-      <Unknown index="61"/>
-      <Unknown index="62"/>
-      <Unknown index="63"/>
-      <Unknown index="64"/>
-      <Unknown index="65"/>
-      <Unknown index="66"/>
-      <Unknown index="67"/>
-      <Unknown index="68"/>
-      <Unknown index="69"/>
-      <Unknown index="70"/>
-      <Unknown index="71"/>
-      <Unknown index="72"/>
-      <Unknown index="73"/>
-      <Unknown index="74"/>
       <Unknown index="75"/>
       <Unknown index="76"/>
       <Unknown index="77"/>
@@ -462,6 +529,38 @@
       <Unknown index="95"/>
       <Unknown index="96"/>
       <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
+      <Unknown index="117"/>
+      <Unknown index="118"/>
+      <Unknown index="119"/>
+      <Unknown index="120"/>
+      <Unknown index="121"/>
+      <Unknown index="122"/>
+      <Unknown index="123"/>
+      <Unknown index="124"/>
+      <Unknown index="125"/>
+      <Unknown index="126"/>
+      <Unknown index="127"/>
+      <Unknown index="128"/>
+      <Unknown index="129"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

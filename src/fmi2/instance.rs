@@ -345,6 +345,11 @@ impl Instance {
                     Some(Value::Real(x)) if !self.params_from_sim() => *x,
                     _ => get(&*self.scenario_value(f, v)?),
                 },
+                Access::Load { k, field } => match self.params.overrides.get(vr) {
+                    Some(Value::Real(x)) if !self.params_from_sim() => *x,
+                    _ => variables::load_get(&*self.scenario_value(f, v)?, k, field)
+                        .map_err(|e| Failure::error(format!("{f}: {} (vr {vr}): {e}", v.name)))?,
+                },
                 _ => unreachable!("real variable with non-real access"),
             };
         }
@@ -443,13 +448,21 @@ impl Instance {
                     v.name
                 )));
             }
+            // A load the selected scenario lacks is named at this call (set `case` or
+            // `scenarioFile` first); the scenario's build checks it again.
+            if let Access::Load { k, field } = v.access {
+                if let Ok(sc) = self.params.base_scenario() {
+                    variables::load_get(&sc, k, field)
+                        .map_err(|e| Failure::error(format!("{f}: {} (vr {vr}): {e}", v.name)))?;
+                }
+            }
             vars.push(v);
         }
         let mut params_changed = false;
         for (v, x) in vars.iter().zip(vals) {
             match v.access {
                 Access::Input(i) => self.inputs[i] = *x,
-                Access::Real { .. } => {
+                Access::Real { .. } | Access::Load { .. } => {
                     self.params.overrides.insert(v.vr, Value::Real(*x));
                     params_changed = true;
                 }
@@ -840,7 +853,7 @@ impl Instance {
                 .filter(|v| v.causality == Causality::Parameter)
                 .ok_or_else(|| format!("override of value reference {vr}, not a parameter"))?;
             let ok = match (v.access, val) {
-                (Access::Real { .. }, Value::Real(x)) => x.is_finite(),
+                (Access::Real { .. } | Access::Load { .. }, Value::Real(x)) => x.is_finite(),
                 (Access::Integer { .. }, Value::Integer(x)) => *x >= 0,
                 (Access::Boolean { .. }, Value::Boolean(_)) => true,
                 _ => false,

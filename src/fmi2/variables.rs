@@ -19,8 +19,11 @@
 //! Regenerate the checked-in `modelDescription/modelDescription.xml` with
 //! `cargo run --release -p fmu-build` (or `cargo run -p fmu-build -- --model-description-only`).
 
+use crate::frames::attitude::InitialRate;
+use crate::math::Quat;
 use crate::sim::outputs::all_columns;
 use crate::sim::scenario::{self, GravityModelKind, Scenario};
+use crate::sim::simulation::initial_attitude_state;
 use fmi2_export::xml;
 use std::collections::BTreeMap;
 use std::sync::OnceLock;
@@ -39,6 +42,12 @@ pub const VR_SCENARIO_FILE: u32 = 2;
 pub const VR_GRAVITY_FIELD: u32 = 3;
 pub const VR_EPHEMERIS_KERNELS: u32 = 4;
 pub const VR_INTERNAL_LOADS: u32 = 59;
+/// Value reference of the first parameter of the scheduled loads: `loads[k]` field j
+/// (0..3 value X/Y/Z, 3 start, 4 end) is `LOAD_VR_BASE + 10 k + j`, k < [`MAX_LOAD_PARAMETERS`].
+pub const LOAD_VR_BASE: u32 = 200;
+/// Number of scheduled loads (`loads[0..]`) that have parameters.
+pub const MAX_LOAD_PARAMETERS: usize = 4;
+const LOAD_FIELDS: [&str; 5] = ["Value_X", "Value_Y", "Value_Z", "Start_s", "End_s"];
 /// DefaultExperiment of the generated model description.
 pub const DEFAULT_STOP_TIME: f64 = 28_800.0;
 pub const DEFAULT_STEP: f64 = 60.0;
@@ -122,6 +131,10 @@ pub enum Access {
     EphemerisKernels,
     /// The `internalLoads` boolean parameter.
     InternalLoads,
+    /// A real parameter of the scenario's scheduled load `loads[k]`: field 0..3 value X/Y/Z,
+    /// 3 start time, 4 end time. Reading or setting it on a scenario without `loads[k]` is an
+    /// error naming the parameter.
+    Load { k: usize, field: usize },
 }
 
 /// One FMI scalar variable.
@@ -152,6 +165,8 @@ impl Variable {
             Access::GravityField => Some(Value::String(sc.gravity.field.clone())),
             Access::EphemerisKernels => Some(Value::String(String::new())),
             Access::InternalLoads => Some(Value::Boolean(true)),
+            // The default case has no loads: 0 stands for "the selected scenario's value".
+            Access::Load { k, field } => Some(Value::Real(load_get(sc, k, field).unwrap_or(0.0))),
         }
     }
 }
@@ -274,6 +289,100 @@ macro_rules! count_param {
 fn inertia_set(s: &mut Scenario, i: usize, j: usize, v: f64) {
     s.vehicle.inertia_kg_m2[i][j] = v;
     s.vehicle.inertia_kg_m2[j][i] = v;
+}
+
+/// Component i (W, X, Y, Z) of the initial attitude quaternion J2000 → body: the scenario's
+/// quaternion, or the one its Euler angles give at the initial state.
+fn quaternion_get(s: &Scenario, i: usize) -> f64 {
+    let q = match s.attitude.quaternion_inertial_to_body {
+        Some(q) => q,
+        None => {
+            let q = Quat::from_transform(&initial_attitude_state(s).0);
+            [q.s, q.v.x, q.v.y, q.v.z]
+        }
+    };
+    q[i]
+}
+
+/// Sets component i of the initial quaternion. The first component set replaces the Euler
+/// attitude by its quaternion; a quaternion admits only rates w.r.t. the inertial frame, so a
+/// rate relative to LVLH becomes the body rate w.r.t. inertial it gives at the initial state
+/// (the same initial motion).
+fn quaternion_set(s: &mut Scenario, i: usize, v: f64) {
+    if s.attitude.quaternion_inertial_to_body.is_none() {
+        let (t, w) = initial_attitude_state(s);
+        let q = Quat::from_transform(&t);
+        if !matches!(
+            s.attitude.rate,
+            InitialRate::InertialBody | InitialRate::InertialZero
+        ) {
+            s.attitude.rate_wrt_inertial_body_deg_s = [w.x, w.y, w.z].map(f64::to_degrees);
+            s.attitude.rate = InitialRate::InertialBody;
+        }
+        s.attitude.quaternion_inertial_to_body = Some([q.s, q.v.x, q.v.y, q.v.z]);
+    }
+    if let Some(q) = s.attitude.quaternion_inertial_to_body.as_mut() {
+        q[i] = v;
+    }
+}
+
+/// Component i of the initial body rate w.r.t. the inertial frame, body axes, deg/s (whatever
+/// the scenario's rate mode: the rate it gives at the initial state).
+fn body_rate_get(s: &Scenario, i: usize) -> f64 {
+    if s.attitude.rate == InitialRate::InertialBody {
+        s.attitude.rate_wrt_inertial_body_deg_s[i]
+    } else {
+        initial_attitude_state(s).1[i].to_degrees()
+    }
+}
+
+/// Sets component i of the initial body rate w.r.t. inertial (deg/s): the rate mode becomes
+/// `inertial-body`, the other components keep the rate the scenario gave.
+fn body_rate_set(s: &mut Scenario, i: usize, v: f64) {
+    if s.attitude.rate != InitialRate::InertialBody {
+        let w = initial_attitude_state(s).1;
+        s.attitude.rate_wrt_inertial_body_deg_s = [w.x, w.y, w.z].map(f64::to_degrees);
+        s.attitude.rate = InitialRate::InertialBody;
+    }
+    s.attitude.rate_wrt_inertial_body_deg_s[i] = v;
+}
+
+fn load_missing(s: &Scenario, k: usize, field: usize) -> String {
+    format!(
+        "{} sets loads[{k}], but scenario '{}' has {} scheduled load(s)",
+        load_name(k, field),
+        s.name,
+        s.loads.len()
+    )
+}
+
+/// The name of the parameter of `loads[k]` field `field`.
+pub fn load_name(k: usize, field: usize) -> String {
+    format!("load{k}{}", LOAD_FIELDS[field])
+}
+
+/// Field `field` of `loads[k]` (value X/Y/Z, start, end).
+pub fn load_get(s: &Scenario, k: usize, field: usize) -> Result<f64, String> {
+    let l = s.loads.get(k).ok_or_else(|| load_missing(s, k, field))?;
+    Ok(match field {
+        0..=2 => l.value[field],
+        3 => l.start_s,
+        _ => l.end_s,
+    })
+}
+
+/// Sets field `field` of `loads[k]`; an error when the scenario has no `loads[k]`.
+pub fn load_set(s: &mut Scenario, k: usize, field: usize, v: f64) -> Result<(), String> {
+    if k >= s.loads.len() {
+        return Err(load_missing(s, k, field));
+    }
+    let l = &mut s.loads[k];
+    match field {
+        0..=2 => l.value[field] = v,
+        3 => l.start_s = v,
+        _ => l.end_s = v,
+    }
+    Ok(())
 }
 
 fn build_table() -> Vec<Variable> {
@@ -429,6 +538,102 @@ fn build_table() -> Vec<Variable> {
         bool_param!(51, "sunGravity", "Third-body gravity of the Sun (overrides the scenario when set)", |s| s.third_body.sun),
         bool_param!(52, "moonGravity", "Third-body gravity of the Moon (overrides the scenario when set)", |s| s.third_body.moon),
         bool_param!(53, "drag", "Aerodynamic drag (needs the scenario's atmosphere) (overrides the scenario when set)", |s| s.drag.enabled),
+        real_param!(31, "dragCoefficient", "1", "Drag coefficient Cd (needs drag on) (overrides the scenario when set)", |s| s.drag.cd),
+        real_param!(32, "dragArea_m2", "m2", "Drag reference area (needs drag on) (overrides the scenario when set)", |s| s.drag.area_m2),
+        real_param!(33, "metF107", "1", "MET atmosphere: solar flux F10.7, solar flux units (overrides the scenario when set)", |s| s.atmosphere.f107),
+        real_param!(34, "metF107Avg", "1", "MET atmosphere: 81-day mean of F10.7, solar flux units (overrides the scenario when set)", |s| s.atmosphere.f107_avg),
+        real_param!(35, "metAp", "1", "MET atmosphere: geomagnetic index Ap (overrides the scenario when set)", |s| s.atmosphere.ap),
+        Variable {
+            vr: 60,
+            name: "initialQuaternionEiToBody_W",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("1"),
+            description: "Initial attitude quaternion J2000 to body (Hamilton, scalar first), W; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| quaternion_get(s, 0),
+                set: |s, v| quaternion_set(s, 0, v),
+            },
+        },
+        Variable {
+            vr: 61,
+            name: "initialQuaternionEiToBody_X",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("1"),
+            description: "Initial attitude quaternion J2000 to body (Hamilton, scalar first), X; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| quaternion_get(s, 1),
+                set: |s, v| quaternion_set(s, 1, v),
+            },
+        },
+        Variable {
+            vr: 62,
+            name: "initialQuaternionEiToBody_Y",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("1"),
+            description: "Initial attitude quaternion J2000 to body (Hamilton, scalar first), Y; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| quaternion_get(s, 2),
+                set: |s, v| quaternion_set(s, 2, v),
+            },
+        },
+        Variable {
+            vr: 63,
+            name: "initialQuaternionEiToBody_Z",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("1"),
+            description: "Initial attitude quaternion J2000 to body (Hamilton, scalar first), Z; replaces the Euler attitude when set (set all four: a unit quaternion) and makes the initial rate the body rate w.r.t. inertial (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| quaternion_get(s, 3),
+                set: |s, v| quaternion_set(s, 3, v),
+            },
+        },
+        Variable {
+            vr: 64,
+            name: "initialBodyRateWrtEi_deg_s_X",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("deg/s"),
+            description: "Initial body angular velocity w.r.t. J2000, body axes, X, deg/s (rate mode inertial-body; the other components keep the scenario's initial rate) (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| body_rate_get(s, 0),
+                set: |s, v| body_rate_set(s, 0, v),
+            },
+        },
+        Variable {
+            vr: 65,
+            name: "initialBodyRateWrtEi_deg_s_Y",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("deg/s"),
+            description: "Initial body angular velocity w.r.t. J2000, body axes, Y, deg/s (rate mode inertial-body; the other components keep the scenario's initial rate) (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| body_rate_get(s, 1),
+                set: |s, v| body_rate_set(s, 1, v),
+            },
+        },
+        Variable {
+            vr: 66,
+            name: "initialBodyRateWrtEi_deg_s_Z",
+            ty: VarType::Real,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            unit: Some("deg/s"),
+            description: "Initial body angular velocity w.r.t. J2000, body axes, Z, deg/s (rate mode inertial-body; the other components keep the scenario's initial rate) (overrides the scenario when set)",
+            access: Access::Real {
+                get: |s| body_rate_get(s, 2),
+                set: |s, v| body_rate_set(s, 2, v),
+            },
+        },
         Variable {
             vr: VR_INTERNAL_LOADS,
             name: "internalLoads",
@@ -440,6 +645,37 @@ fn build_table() -> Vec<Variable> {
             access: Access::InternalLoads,
         },
     ];
+    for k in 0..MAX_LOAD_PARAMETERS {
+        for field in 0..LOAD_FIELDS.len() {
+            let what = match field {
+                0..=2 => format!(
+                    "value {} (N or N.m in the load's frame)",
+                    ["X", "Y", "Z"][field]
+                ),
+                3 => "start time, s".into(),
+                _ => "end time, s".into(),
+            };
+            t.push(Variable {
+                vr: LOAD_VR_BASE + 10 * k as u32 + field as u32,
+                // The table is built once (OnceLock): the names live as long as the process.
+                name: Box::leak(load_name(k, field).into_boxed_str()),
+                ty: VarType::Real,
+                causality: Causality::Parameter,
+                variability: Variability::Fixed,
+                unit: match field {
+                    0..=2 => None,
+                    _ => Some("s"),
+                },
+                description: Box::leak(
+                    format!(
+                        "Scheduled load loads[{k}] of the scenario: {what}; setting it on a scenario with fewer loads is an error (overrides the scenario when set)"
+                    )
+                    .into_boxed_str(),
+                ),
+                access: Access::Load { k, field },
+            });
+        }
+    }
     for (k, (name, unit, desc)) in INPUT_NAMES.iter().enumerate() {
         t.push(Variable {
             vr: INPUT_VR_BASE + k as u32,
@@ -517,6 +753,7 @@ pub fn apply_overrides(
             }
             (Access::Boolean { set, .. }, Value::Boolean(x)) => set(&mut sc, *x),
             (Access::GravityField, Value::String(x)) => sc.gravity.field = x.clone(),
+            (Access::Load { k, field }, Value::Real(x)) => load_set(&mut sc, k, field, *x)?,
             _ => return Err(format!("{} cannot take the value {val:?}", v.name)),
         }
     }
@@ -540,6 +777,7 @@ fn unit_definitions() -> Vec<xml::Unit> {
         u("s", 0, 0, 1, 0, 0, None),
         u("m", 0, 1, 0, 0, 0, None),
         u("m/s", 0, 1, -1, 0, 0, None),
+        u("m2", 0, 2, 0, 0, 0, None),
         u("m/s2", 0, 1, -2, 0, 0, None),
         u("kg", 1, 0, 0, 0, 0, None),
         u("kg/m3", 1, -3, 0, 0, 0, None),

@@ -31,6 +31,39 @@ use crate::sim::scenario::{
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+/// The initial attitude of a scenario: `t_j2000_to_body` and the body rate w.r.t. the inertial
+/// frame in body axes (rad/s), from the quaternion when the scenario gives one, else from the
+/// Euler angles relative to the initial LVLH frame and the rate mode. The one definition the
+/// simulation starts from and the FMU's attitude parameters read.
+pub fn initial_attitude_state(sc: &Scenario) -> (Mat3, Vec3) {
+    let r = Vec3::from(sc.orbit.position_j2000_m);
+    let vel = Vec3::from(sc.orbit.velocity_j2000_m_s);
+    let extra = match sc.attitude.rate {
+        InitialRate::InertialBody => sc.attitude.rate_wrt_inertial_body_deg_s,
+        _ => sc.attitude.extra_rate_body_deg_s,
+    };
+    let extra = Vec3::from(extra).map(f64::to_radians);
+    match sc.attitude.quaternion_inertial_to_body {
+        // Validation allowed only the rates that need no LVLH frame here.
+        Some([qw, qx, qy, qz]) => (
+            Quat::new(qw, qx, qy, qz).normalized().to_transform(),
+            if sc.attitude.rate == InitialRate::InertialBody {
+                extra
+            } else {
+                Vec3::zeros()
+            },
+        ),
+        None => initial_attitude(
+            &r,
+            &vel,
+            sc.attitude.sequence,
+            &sc.attitude.angles_rad(),
+            sc.attitude.rate,
+            &extra,
+        ),
+    }
+}
+
 /// Where the models find their run-time data files (gravity fields, ephemerides).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DataDir(pub PathBuf);
@@ -507,30 +540,7 @@ impl Simulation {
         };
         let r = Vec3::from(sc.orbit.position_j2000_m);
         let vel = Vec3::from(sc.orbit.velocity_j2000_m_s);
-        let extra = match sc.attitude.rate {
-            InitialRate::InertialBody => sc.attitude.rate_wrt_inertial_body_deg_s,
-            _ => sc.attitude.extra_rate_body_deg_s,
-        };
-        let extra = Vec3::from(extra).map(f64::to_radians);
-        let (t_body, w) = match sc.attitude.quaternion_inertial_to_body {
-            // Validation allowed only the rates that need no LVLH frame here.
-            Some([qw, qx, qy, qz]) => (
-                Quat::new(qw, qx, qy, qz).normalized().to_transform(),
-                if sc.attitude.rate == InitialRate::InertialBody {
-                    extra
-                } else {
-                    Vec3::zeros()
-                },
-            ),
-            None => initial_attitude(
-                &r,
-                &vel,
-                sc.attitude.sequence,
-                &sc.attitude.angles_rad(),
-                sc.attitude.rate,
-                &extra,
-            ),
-        };
+        let (t_body, w) = initial_attitude_state(&sc);
         let state = BodyState {
             r_j2000_m: r,
             v_j2000_m_s: vel,
