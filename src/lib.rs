@@ -14,9 +14,12 @@
 //! * [`fmi2`]: the FMI 2.0 face (C API instance, variable table, Rust master, closed loop); it
 //!   owns no physics.
 //! * [`verify`]: the verification harness (checks, report, plots).
+//! * [`campaign`]: Monte Carlo dispersion campaigns (dispersion file, plan, in-process
+//!   executor, results, statistics, report); same layer as `verify`.
 //!
 //! The CLI (`src/main.rs`) sits on top.
 
+pub mod campaign;
 pub mod environment;
 pub mod fmi2;
 pub mod frames;

@@ -34,6 +34,54 @@ enum Command {
     Run(RunArgs),
     /// Run every case and compare with every reference the project has.
     Verify(VerifyArgs),
+    /// Monte Carlo dispersion campaigns: plan, run (in-process, all cores), reduce, report,
+    /// bench (see docs/montecarlo.md).
+    #[command(subcommand)]
+    Montecarlo(McCommand),
+}
+
+#[derive(Subcommand)]
+enum McCommand {
+    /// Draw every run's dispersed inputs from a dispersion file (TOML) and write PLAN.json.
+    Plan {
+        dispersion: PathBuf,
+        #[arg(long, short)]
+        out: PathBuf,
+    },
+    /// Execute a plan in-process (rayon) and write the results directory (then reduce it).
+    Run {
+        plan: PathBuf,
+        #[arg(long)]
+        out_dir: PathBuf,
+        /// Worker threads (default: the available cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Replay this run alone (its rows are bit-identical to the campaign's).
+        #[arg(long)]
+        run_index: Option<u64>,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Compute runs.parquet/runs.csv (final values, figures of merit) from a plan and the
+    /// time series of either executor in DIR.
+    Reduce { plan: PathBuf, dir: PathBuf },
+    /// Write DIR/report.html (percentile bands, LVLH scatter with the 3σ ellipse,
+    /// figure-of-merit histograms, the dispersion table).
+    Report { plan: PathBuf, dir: PathBuf },
+    /// Throughput of the in-process executor: runs/s of a campaign of case 2 (small LVLH
+    /// initial-state errors) on each thread count.
+    Bench {
+        #[arg(long, default_value_t = 1000)]
+        runs: u64,
+        #[arg(long, default_value_t = 3600.0)]
+        stop_time: f64,
+        #[arg(long, default_value_t = 60.0)]
+        output_interval: f64,
+        /// Thread counts to time, comma-separated.
+        #[arg(long, default_value = "1,2", value_delimiter = ',')]
+        threads: Vec<usize>,
+    },
 }
 
 #[derive(clap::Args)]
@@ -536,6 +584,7 @@ fn main() {
             .map_err(anyhow::Error::from),
         Command::Run(args) => install_signal_handlers().and_then(|sig| run(args, &data, sig)),
         Command::Verify(args) => verify(args, &data),
+        Command::Montecarlo(c) => montecarlo(c, &data),
     };
     if let Err(e) = result {
         // One line: the chain of causes joined (anyhow's alternate form).
@@ -619,4 +668,156 @@ fn verify(args: VerifyArgs, data: &DataDir) -> Result<()> {
         );
     }
     Ok(())
+}
+
+fn read_plan(path: &Path) -> Result<sixdof::campaign::dispersion::Plan> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("cannot read the plan {}", path.display()))?;
+    sixdof::campaign::dispersion::Plan::from_json(&text, &path.display().to_string())
+        .map_err(anyhow::Error::msg)
+}
+
+fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
+    use sixdof::campaign::{dispersion, executor::Executor, report, results};
+    let threads_or_all = |t: Option<usize>| {
+        t.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+    };
+    match c {
+        McCommand::Plan { dispersion: d, out } => {
+            let text = std::fs::read_to_string(&d)
+                .with_context(|| format!("cannot read the dispersion file {}", d.display()))?;
+            let plan = dispersion::plan(&text, &d).map_err(anyhow::Error::msg)?;
+            std::fs::write(&out, plan.to_json())
+                .with_context(|| format!("cannot write {}", out.display()))?;
+            println!(
+                "plan: {} ({} runs × {} parameters)",
+                out.display(),
+                plan.rows.len(),
+                plan.parameters.len()
+            );
+            Ok(())
+        }
+        McCommand::Run {
+            plan,
+            out_dir,
+            threads,
+            run_index,
+            quiet,
+        } => {
+            let p = read_plan(&plan)?;
+            let ex = Executor::new(&p, data.clone(), &out_dir).map_err(anyhow::Error::msg)?;
+            let n = run_index.map_or(p.rows.len() as u64, |_| 1);
+            let pb = if quiet {
+                ProgressBar::hidden()
+            } else {
+                ProgressBar::new(n)
+            };
+            pb.set_style(
+                ProgressStyle::with_template(
+                    "montecarlo [{bar:30}] {pos}/{len} runs  {elapsed_precise} (eta {eta})",
+                )
+                .expect("valid template")
+                .progress_chars("=> "),
+            );
+            let threads = threads_or_all(threads);
+            let start = std::time::Instant::now();
+            let outcomes = ex
+                .run_all(&p, threads, run_index, &|| pb.inc(1))
+                .map_err(anyhow::Error::msg)?;
+            pb.finish_and_clear();
+            let secs = start.elapsed().as_secs_f64();
+            results::write_raw(&out_dir, &p, &outcomes, "rust-rayon")
+                .map_err(anyhow::Error::msg)?;
+            let failed = outcomes
+                .iter()
+                .filter(|o| matches!(o, sixdof::campaign::executor::RunOutcome::Failed { .. }))
+                .count();
+            println!(
+                "{} run(s) in {secs:.1} s on {threads} thread(s) ({:.2} runs/s), {failed} failed: {}",
+                outcomes.len(),
+                outcomes.len() as f64 / secs,
+                out_dir.display()
+            );
+            if run_index.is_none() {
+                results::reduce(&p, &out_dir, &ex).map_err(anyhow::Error::msg)?;
+                println!("per-run table: {}", out_dir.join("runs.parquet").display());
+            }
+            if failed > 0 {
+                bail!(
+                    "{failed} run(s) failed (see {})",
+                    out_dir.join("status.json").display()
+                );
+            }
+            Ok(())
+        }
+        McCommand::Reduce { plan, dir } => {
+            let p = read_plan(&plan)?;
+            let ex = Executor::new(&p, data.clone(), &dir).map_err(anyhow::Error::msg)?;
+            let t = results::reduce(&p, &dir, &ex).map_err(anyhow::Error::msg)?;
+            println!(
+                "per-run table: {} ({} runs)",
+                dir.join("runs.parquet").display(),
+                t.rows()
+            );
+            Ok(())
+        }
+        McCommand::Report { plan, dir } => {
+            let p = read_plan(&plan)?;
+            let ts = results::read_parquet(&dir.join("timeseries.parquet"))
+                .map_err(anyhow::Error::msg)?;
+            let runs =
+                results::read_parquet(&dir.join("runs.parquet")).map_err(anyhow::Error::msg)?;
+            let html = report::report_html(&p, &ts, &runs).map_err(anyhow::Error::msg)?;
+            let out = dir.join("report.html");
+            std::fs::write(&out, html)
+                .with_context(|| format!("cannot write {}", out.display()))?;
+            println!("report: {}", out.display());
+            Ok(())
+        }
+        McCommand::Bench {
+            runs,
+            stop_time,
+            output_interval,
+            threads,
+        } => {
+            let toml = format!(
+                "name = \"bench-case2\"\nseed = 1\nruns = {runs}\ncase = \"2\"\nstop_time_s = {stop_time:?}\noutput_interval_s = {output_interval:?}\n\n[initial_state]\nposition_lvlh_m = [{{ dist = \"normal\", sigma = 10.0 }}, {{ dist = \"normal\", sigma = 10.0 }}, {{ dist = \"normal\", sigma = 10.0 }}]\nvelocity_lvlh_m_s = [{{ dist = \"normal\", sigma = 0.01 }}, {{ dist = \"normal\", sigma = 0.01 }}, {{ dist = \"normal\", sigma = 0.01 }}]\n"
+            );
+            let p = dispersion::plan(&toml, Path::new("bench.toml")).map_err(anyhow::Error::msg)?;
+            let dir = std::env::temp_dir();
+            let ex = Executor::new(&p, data.clone(), &dir).map_err(anyhow::Error::msg)?;
+            let load = std::fs::read_to_string("/proc/loadavg").unwrap_or_default();
+            println!(
+                "case 2 at 32 Hz, {stop_time} s, outputs every {output_interval} s, {runs} runs; load average before: {}",
+                load.trim()
+            );
+            let mut base = None;
+            for t in threads {
+                let cpu0 = cpu_seconds();
+                let start = std::time::Instant::now();
+                let out = ex
+                    .run_all(&p, t, None, &|| {})
+                    .map_err(anyhow::Error::msg)?;
+                let secs = start.elapsed().as_secs_f64();
+                let cpu = cpu_seconds() - cpu0;
+                let rate = out.len() as f64 / secs;
+                let speedup = base.map_or(1.0, |b: f64| rate / b);
+                base.get_or_insert(rate);
+                println!(
+                    "{t} thread(s): {:.2} runs/s ({secs:.1} s wall, {cpu:.1} s CPU), ×{speedup:.2} vs the first",
+                    rate
+                );
+            }
+            Ok(())
+        }
+    }
+}
+
+/// User + system CPU time of this process, s (getrusage).
+fn cpu_seconds() -> f64 {
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    // SAFETY: getrusage writes the struct it is given.
+    unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) };
+    let tv = |t: libc::timeval| t.tv_sec as f64 + t.tv_usec as f64 * 1e-6;
+    tv(u.ru_utime) + tv(u.ru_stime)
 }

@@ -19,6 +19,7 @@ const LAYERS: &[(&str, u8)] = &[
     ("sim", 4),
     ("fmi2", 5),
     ("verify", 6),
+    ("campaign", 6),
 ];
 
 fn layer_of(module: &str) -> Option<u8> {

@@ -1,0 +1,534 @@
+//! The results directory of a campaign (the contract of `docs/montecarlo.md`): the raw time
+//! series (`timeseries.parquet`, + `timeseries.csv` when small), `status.json`, and the
+//! per-run table `runs.parquet`/`runs.csv` that [`reduce`] computes from the plan and the time
+//! series, whichever executor wrote them.
+//!
+//! Parquet is written with the `parquet` crate's column writer (plain REQUIRED INT64/DOUBLE
+//! columns, no dictionary, uncompressed) and read with its column reader, which also takes
+//! what pyarrow writes (OPTIONAL columns, dictionary pages, Snappy).
+
+use crate::campaign::dispersion::Plan;
+use crate::campaign::executor::{Executor, RunOutcome, RunSeries};
+use crate::frames::attitude::t_j2000_to_lvlh;
+use crate::math::{Quat, Vec3};
+use parquet::basic::{ConvertedType, Repetition, Type as PhysicalType};
+use parquet::column::reader::ColumnReader;
+use parquet::data_type::{ByteArray, ByteArrayType, DoubleType, Int64Type};
+use parquet::file::properties::WriterProperties;
+use parquet::file::reader::{FileReader, SerializedFileReader};
+use parquet::file::writer::SerializedFileWriter;
+use parquet::schema::types::Type;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+/// CSV copies are written when a table has at most this many rows.
+pub const CSV_MAX_ROWS: usize = 200_000;
+
+/// A column of a table.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    I64(Vec<i64>),
+    F64(Vec<f64>),
+    Str(Vec<String>),
+}
+
+impl Column {
+    pub fn len(&self) -> usize {
+        match self {
+            Column::I64(v) => v.len(),
+            Column::F64(v) => v.len(),
+            Column::Str(v) => v.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    pub fn f64s(&self) -> Option<&[f64]> {
+        match self {
+            Column::F64(v) => Some(v),
+            _ => None,
+        }
+    }
+
+    pub fn i64s(&self) -> Option<&[i64]> {
+        match self {
+            Column::I64(v) => Some(v),
+            _ => None,
+        }
+    }
+}
+
+/// A named-column table.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    pub names: Vec<String>,
+    pub columns: Vec<Column>,
+}
+
+impl Table {
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, Column::len)
+    }
+
+    pub fn column(&self, name: &str) -> Option<&Column> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .map(|i| &self.columns[i])
+    }
+
+    pub fn push(&mut self, name: impl Into<String>, c: Column) {
+        self.names.push(name.into());
+        self.columns.push(c);
+    }
+}
+
+fn pq_err(path: &Path) -> impl Fn(parquet::errors::ParquetError) -> String + '_ {
+    move |e| format!("{}: {e}", path.display())
+}
+
+/// Writes `t` as Parquet: one row group, REQUIRED columns, plain encoding, uncompressed.
+pub fn write_parquet(path: &Path, t: &Table) -> Result<(), String> {
+    let e = pq_err(path);
+    let fields = t
+        .names
+        .iter()
+        .zip(&t.columns)
+        .map(|(n, c)| {
+            let b = match c {
+                Column::I64(_) => Type::primitive_type_builder(n, PhysicalType::INT64),
+                Column::F64(_) => Type::primitive_type_builder(n, PhysicalType::DOUBLE),
+                Column::Str(_) => Type::primitive_type_builder(n, PhysicalType::BYTE_ARRAY)
+                    .with_converted_type(ConvertedType::UTF8),
+            };
+            b.with_repetition(Repetition::REQUIRED)
+                .build()
+                .map(Arc::new)
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(&e)?;
+    let schema = Arc::new(
+        Type::group_type_builder("schema")
+            .with_fields(fields)
+            .build()
+            .map_err(&e)?,
+    );
+    let props = Arc::new(
+        WriterProperties::builder()
+            .set_dictionary_enabled(false)
+            .build(),
+    );
+    let tmp = path.with_extension("parquet.partial");
+    let file = std::fs::File::create(&tmp).map_err(|x| format!("{}: {x}", tmp.display()))?;
+    let mut w = SerializedFileWriter::new(file, schema, props).map_err(&e)?;
+    let mut rg = w.next_row_group().map_err(&e)?;
+    let mut i = 0;
+    while let Some(mut col) = rg.next_column().map_err(&e)? {
+        match &t.columns[i] {
+            Column::I64(v) => {
+                col.typed::<Int64Type>()
+                    .write_batch(v, None, None)
+                    .map_err(&e)?;
+            }
+            Column::F64(v) => {
+                col.typed::<DoubleType>()
+                    .write_batch(v, None, None)
+                    .map_err(&e)?;
+            }
+            Column::Str(v) => {
+                let b: Vec<ByteArray> = v.iter().map(|s| ByteArray::from(s.as_str())).collect();
+                col.typed::<ByteArrayType>()
+                    .write_batch(&b, None, None)
+                    .map_err(&e)?;
+            }
+        }
+        col.close().map_err(&e)?;
+        i += 1;
+    }
+    rg.close().map_err(&e)?;
+    w.close().map_err(&e)?;
+    std::fs::rename(&tmp, path).map_err(|x| format!("{}: {x}", path.display()))
+}
+
+/// Reads a Parquet file of flat INT64/DOUBLE/UTF8 columns (REQUIRED or OPTIONAL without nulls).
+pub fn read_parquet(path: &Path) -> Result<Table, String> {
+    let e = pq_err(path);
+    let file = std::fs::File::open(path).map_err(|x| format!("{}: {x}", path.display()))?;
+    let reader = SerializedFileReader::new(file).map_err(&e)?;
+    let md = reader.metadata();
+    let sd = md.file_metadata().schema_descr();
+    let mut t = Table::default();
+    for c in sd.columns() {
+        t.names.push(c.name().to_string());
+        t.columns.push(match c.physical_type() {
+            PhysicalType::INT64 => Column::I64(Vec::new()),
+            PhysicalType::DOUBLE => Column::F64(Vec::new()),
+            PhysicalType::BYTE_ARRAY => Column::Str(Vec::new()),
+            other => {
+                return Err(format!(
+                    "{}: column {} has type {other}, not INT64/DOUBLE/UTF8",
+                    path.display(),
+                    c.name()
+                ))
+            }
+        });
+    }
+    for g in 0..md.num_row_groups() {
+        let rg = reader.get_row_group(g).map_err(&e)?;
+        let n = rg.metadata().num_rows() as usize;
+        for (ci, col) in t.columns.iter_mut().enumerate() {
+            let max_def = sd.column(ci).max_def_level();
+            let mut def: Vec<i16> = Vec::new();
+            let name = &t.names[ci];
+            let null_err = || {
+                format!(
+                    "{}: column {name} has a null in row group {g}",
+                    path.display()
+                )
+            };
+            macro_rules! read_all {
+                ($r:expr, $buf:expr) => {{
+                    let mut got = 0;
+                    while got < n {
+                        def.clear();
+                        let (recs, _, _) = $r
+                            .read_records(
+                                n - got,
+                                if max_def > 0 { Some(&mut def) } else { None },
+                                None,
+                                $buf,
+                            )
+                            .map_err(&e)?;
+                        if recs == 0 {
+                            return Err(format!(
+                                "{}: column {name} ends early in row group {g}",
+                                path.display()
+                            ));
+                        }
+                        if def.iter().any(|d| *d < max_def) {
+                            return Err(null_err());
+                        }
+                        got += recs;
+                    }
+                }};
+            }
+            match (rg.get_column_reader(ci).map_err(&e)?, col) {
+                (ColumnReader::Int64ColumnReader(mut r), Column::I64(v)) => read_all!(r, v),
+                (ColumnReader::DoubleColumnReader(mut r), Column::F64(v)) => read_all!(r, v),
+                (ColumnReader::ByteArrayColumnReader(mut r), Column::Str(v)) => {
+                    let mut b: Vec<ByteArray> = Vec::new();
+                    read_all!(r, &mut b);
+                    for x in b {
+                        v.push(
+                            x.as_utf8()
+                                .map_err(|_| {
+                                    format!("{}: column {name} is not UTF-8", path.display())
+                                })?
+                                .to_string(),
+                        );
+                    }
+                }
+                _ => unreachable!("reader type follows the physical type"),
+            }
+        }
+    }
+    Ok(t)
+}
+
+/// Writes `t` as CSV (floats in their shortest round-trip form).
+pub fn write_csv(path: &Path, t: &Table) -> Result<(), String> {
+    let e = |x: csv::Error| format!("{}: {x}", path.display());
+    let mut w = csv::Writer::from_path(path).map_err(e)?;
+    w.write_record(&t.names).map_err(e)?;
+    for i in 0..t.rows() {
+        let rec: Vec<String> = t
+            .columns
+            .iter()
+            .map(|c| match c {
+                Column::I64(v) => v[i].to_string(),
+                Column::F64(v) => format!("{:?}", v[i]),
+                Column::Str(v) => v[i].clone(),
+            })
+            .collect();
+        w.write_record(&rec).map_err(e)?;
+    }
+    w.flush().map_err(|x| format!("{}: {x}", path.display()))
+}
+
+/// `status.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Status {
+    pub runs: u64,
+    pub done: u64,
+    pub failed: Vec<FailedRun>,
+    pub retried: Vec<RetriedRun>,
+    pub executor: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedRun {
+    pub run_index: u64,
+    pub error: String,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RetriedRun {
+    pub run_index: u64,
+    pub attempts: u64,
+}
+
+/// The time-series table of the successful runs (run_index, time_s, every output).
+pub fn timeseries_table(plan: &Plan, outcomes: &[RunOutcome]) -> Table {
+    let m = plan.campaign.outputs.len();
+    let mut run = Vec::new();
+    let mut time = Vec::new();
+    let mut cols = vec![Vec::new(); m];
+    for o in outcomes {
+        if let RunOutcome::Done(s) = o {
+            for (k, t) in s.times_s.iter().enumerate() {
+                run.push(s.run_index as i64);
+                time.push(*t);
+                for (j, c) in cols.iter_mut().enumerate() {
+                    c.push(s.values[k * m + j]);
+                }
+            }
+        }
+    }
+    let mut t = Table::default();
+    t.push("run_index", Column::I64(run));
+    t.push("time_s", Column::F64(time));
+    for (n, c) in plan.campaign.outputs.iter().zip(cols) {
+        t.push(n.clone(), Column::F64(c));
+    }
+    t
+}
+
+/// Writes the raw results of an executor: the time series and `status.json`.
+pub fn write_raw(
+    dir: &Path,
+    plan: &Plan,
+    outcomes: &[RunOutcome],
+    executor: &str,
+) -> Result<(), String> {
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let t = timeseries_table(plan, outcomes);
+    write_parquet(&dir.join("timeseries.parquet"), &t)?;
+    let csv = dir.join("timeseries.csv");
+    if t.rows() <= CSV_MAX_ROWS {
+        write_csv(&csv, &t)?;
+    } else if csv.exists() {
+        // A stale copy of another campaign must not sit beside this one's Parquet file.
+        std::fs::remove_file(&csv).map_err(|e| format!("{}: {e}", csv.display()))?;
+    }
+    let failed: Vec<FailedRun> = outcomes
+        .iter()
+        .filter_map(|o| match o {
+            RunOutcome::Failed { run_index, error } => Some(FailedRun {
+                run_index: *run_index,
+                error: error.clone(),
+            }),
+            _ => None,
+        })
+        .collect();
+    let st = Status {
+        runs: plan.campaign.runs,
+        done: (outcomes.len() - failed.len()) as u64,
+        failed,
+        retried: Vec::new(),
+        executor: executor.into(),
+    };
+    let p = dir.join("status.json");
+    std::fs::write(
+        &p,
+        serde_json::to_string_pretty(&st).expect("status serialises"),
+    )
+    .map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// The runs of a time-series table, by run index (rows ordered by time).
+pub fn series_by_run(plan: &Plan, t: &Table) -> Result<BTreeMap<u64, RunSeries>, String> {
+    let run = t
+        .column("run_index")
+        .and_then(Column::i64s)
+        .ok_or("timeseries: no INT64 column run_index")?;
+    let time = t
+        .column("time_s")
+        .and_then(Column::f64s)
+        .ok_or("timeseries: no DOUBLE column time_s")?;
+    let cols: Vec<&[f64]> = plan
+        .campaign
+        .outputs
+        .iter()
+        .map(|o| {
+            t.column(o)
+                .and_then(Column::f64s)
+                .ok_or_else(|| format!("timeseries: no DOUBLE column {o} (an output of the plan)"))
+        })
+        .collect::<Result<_, _>>()?;
+    let mut out: BTreeMap<u64, RunSeries> = BTreeMap::new();
+    for i in 0..t.rows() {
+        let r = run[i] as u64;
+        let s = out.entry(r).or_insert_with(|| RunSeries {
+            run_index: r,
+            times_s: Vec::new(),
+            values: Vec::new(),
+        });
+        s.times_s.push(time[i]);
+        s.values.extend(cols.iter().map(|c| c[i]));
+    }
+    Ok(out)
+}
+
+/// Names of the figures of merit [`figures_of_merit`] computes for these outputs.
+pub fn fom_names(outputs: &[String]) -> Vec<String> {
+    let mut v = Vec::new();
+    if has_state(outputs) {
+        for n in [
+            "final_position_error_lvlh_m_X",
+            "final_position_error_lvlh_m_Y",
+            "final_position_error_lvlh_m_Z",
+            "final_position_error_m",
+        ] {
+            v.push(n.to_string());
+        }
+    }
+    if has_quaternion(outputs) {
+        v.push("max_pointing_error_deg".into());
+    }
+    v
+}
+
+const STATE: [&str; 6] = [
+    "eiPosition_m_X",
+    "eiPosition_m_Y",
+    "eiPosition_m_Z",
+    "eiVelocity_m_s_X",
+    "eiVelocity_m_s_Y",
+    "eiVelocity_m_s_Z",
+];
+const QUAT: [&str; 4] = [
+    "q_eiToBody_s",
+    "q_eiToBody_x",
+    "q_eiToBody_y",
+    "q_eiToBody_z",
+];
+
+fn has_state(o: &[String]) -> bool {
+    STATE.iter().all(|n| o.iter().any(|x| x == n))
+}
+
+fn has_quaternion(o: &[String]) -> bool {
+    QUAT.iter().all(|n| o.iter().any(|x| x == n))
+}
+
+fn idx(o: &[String], n: &str) -> usize {
+    o.iter().position(|x| x == n).expect("checked")
+}
+
+/// The figures of merit of one run against the nominal run: the final position error in the
+/// nominal final LVLH frame (and its norm), the largest attitude difference over the run (the
+/// rotation angle of q_nom* ⊗ q, deg).
+pub fn figures_of_merit(outputs: &[String], run: &RunSeries, nominal: &RunSeries) -> Vec<f64> {
+    let m = outputs.len();
+    let mut v = Vec::new();
+    let last = run.times_s.len() - 1;
+    if has_state(outputs) {
+        let g = |s: &RunSeries, k: usize, n: &str| s.values[k * m + idx(outputs, n)];
+        let vec = |s: &RunSeries, k: usize, a: usize| {
+            Vec3::new(
+                g(s, k, STATE[a]),
+                g(s, k, STATE[a + 1]),
+                g(s, k, STATE[a + 2]),
+            )
+        };
+        let nl = nominal.times_s.len() - 1;
+        let (rn, vn) = (vec(nominal, nl, 0), vec(nominal, nl, 3));
+        let d = t_j2000_to_lvlh(&rn, &vn) * (vec(run, last, 0) - rn);
+        v.extend_from_slice(&[d.x, d.y, d.z, d.norm()]);
+    }
+    if has_quaternion(outputs) {
+        let q = |s: &RunSeries, k: usize| {
+            let c: Vec<f64> = QUAT
+                .iter()
+                .map(|n| s.values[k * m + idx(outputs, n)])
+                .collect();
+            Quat::new(c[0], c[1], c[2], c[3])
+        };
+        let mut worst: f64 = 0.0;
+        for k in 0..run.times_s.len().min(nominal.times_s.len()) {
+            let d = q(nominal, k).conjugate().mul(&q(run, k));
+            worst = worst.max(2.0 * d.v.norm().atan2(d.s.abs()));
+        }
+        v.push(worst.to_degrees());
+    }
+    v
+}
+
+/// Computes `runs.parquet` (+ `runs.csv`) from the plan and the time series in `dir`: per run
+/// its index, status, plan parameters, final outputs and figures of merit (NaN for a failed run).
+/// The nominal run (no parameter set) is run in-process through `executor`.
+pub fn reduce(plan: &Plan, dir: &Path, executor: &Executor) -> Result<Table, String> {
+    let ts = read_parquet(&dir.join("timeseries.parquet"))?;
+    let series = series_by_run(plan, &ts)?;
+    let nominal = executor
+        .nominal()
+        .map_err(|e| format!("the nominal run (no dispersion) failed: {e}"))?;
+    let outputs = &plan.campaign.outputs;
+    let foms = fom_names(outputs);
+    let n_samples = plan.samples_per_run();
+    let mut t = Table::default();
+    let mut run_index = Vec::new();
+    let mut status = Vec::new();
+    let mut params = vec![Vec::new(); plan.parameters.len()];
+    let mut finals = vec![Vec::new(); outputs.len()];
+    let mut fom = vec![Vec::new(); foms.len()];
+    for row in &plan.rows {
+        run_index.push(row.run_index as i64);
+        for (c, x) in params.iter_mut().zip(&row.values) {
+            c.push(*x);
+        }
+        match series.get(&row.run_index) {
+            Some(s) if s.times_s.len() == n_samples => {
+                status.push("ok".to_string());
+                let m = outputs.len();
+                let last = s.times_s.len() - 1;
+                for (j, c) in finals.iter_mut().enumerate() {
+                    c.push(s.values[last * m + j]);
+                }
+                for (c, x) in fom.iter_mut().zip(figures_of_merit(outputs, s, &nominal)) {
+                    c.push(x);
+                }
+            }
+            Some(s) => {
+                return Err(format!(
+                    "timeseries: run {} has {} samples, the plan {n_samples}",
+                    row.run_index,
+                    s.times_s.len()
+                ))
+            }
+            None => {
+                status.push("failed".to_string());
+                finals.iter_mut().for_each(|c| c.push(f64::NAN));
+                fom.iter_mut().for_each(|c| c.push(f64::NAN));
+            }
+        }
+    }
+    t.push("run_index", Column::I64(run_index));
+    t.push("status", Column::Str(status));
+    for (p, c) in plan.parameters.iter().zip(params) {
+        t.push(p.name.clone(), Column::F64(c));
+    }
+    for (o, c) in outputs.iter().zip(finals) {
+        t.push(format!("final_{o}"), Column::F64(c));
+    }
+    for (n, c) in foms.iter().zip(fom) {
+        t.push(format!("fom_{n}"), Column::F64(c));
+    }
+    write_parquet(&dir.join("runs.parquet"), &t)?;
+    write_csv(&dir.join("runs.csv"), &t)?;
+    Ok(t)
+}
