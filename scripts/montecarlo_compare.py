@@ -53,7 +53,8 @@ def compare_tables(name, a, b):
             diff = va != vb
         compared += len(va)
         for k in np.flatnonzero(diff)[:MAX_REPORTED]:
-            problems.append(f"{name}: column {col} row {k}: {va[k]!r} vs {vb[k]!r}")
+            x, y = (v.item() if hasattr(v, "item") else v for v in (va[k], vb[k]))
+            problems.append(f"{name}: column {col} row {k}: {x!r} vs {y!r}")
         if diff.sum() > MAX_REPORTED:
             problems.append(f"{name}: column {col}: {int(diff.sum())} differing values in all")
     if not problems:
@@ -70,10 +71,9 @@ def main(argv=None):
     problems = []
     for f in a.file or ["timeseries.parquet", "runs.parquet"]:
         pa_, pb_ = os.path.join(a.dir_a, f), os.path.join(a.dir_b, f)
-        for p in (pa_, pb_):
-            if not os.path.isfile(p):
-                problems.append(f"{p}: no such file")
-        if problems:
+        missing = [p for p in (pa_, pb_) if not os.path.isfile(p)]
+        if missing:
+            problems += [f"{p}: no such file" for p in missing]
             continue
         problems += compare_tables(f, pq.read_table(pa_), pq.read_table(pb_))
     sa, sb = (os.path.join(d, "status.json") for d in (a.dir_a, a.dir_b))

@@ -33,8 +33,8 @@ Reliability:
 - results are deduplicated by run_index when gathered, and the set of run indices written
   (done + failed) must equal the plan's, or the script fails.
 
-Exit status: 0 when every run is accounted for (failed runs included: they are results),
-1 on a usage, plan, cluster or I/O error. Needs `pip install dask distributed pyarrow fmpy`.
+Exit status: 0 when every run is done; 1 when some failed (every result and status.json are
+written all the same, as `sixdof montecarlo run` does) or on a usage, plan, cluster or I/O error. Needs `pip install dask distributed pyarrow fmpy`.
 
 Test hook: SIXDOF_MC_DIE_AT_RUN="I:MARKER[:DELAY_S]" makes a worker process exit (os._exit)
 DELAY_S seconds into its first attempt at run I; that attempt creates the file MARKER (so the
@@ -50,6 +50,7 @@ import logging
 import math
 import os
 import shutil
+import subprocess
 import sys
 import tempfile
 import threading
@@ -392,14 +393,11 @@ def run_one(campaign_id, run_index, values):
     except (FmuRunError, fmi1.FMICallException) as e:
         # An FMU error is a result of the run (its inputs), not a worker fault: recorded, not
         # retried.
-        if isinstance(e, FmuRunError):
-            label = {2: "Discard", 3: "Error", 4: "Fatal"}.get(e.args[0], f" status {e.args[0]}")
-            head = f"{step_name} returned fmi2{label}"
-        else:
-            head = f"{step_name}: {e}"
+        status = e.args[0] if isinstance(e, FmuRunError) else e.status
+        label = {2: "Discard", 3: "Error", 4: "Fatal"}.get(status, f" status {status}")
         if instantiated:
             _free_quietly(s)
-        text = head + ("; FMU log: " + " | ".join(msgs) if msgs else "")
+        text = f"{step_name} returned fmi2{label}" + (": " + " | ".join(msgs) if msgs else " (the FMU logged no message)")
         return {"run_index": run_index, "status": "failed", "error": text}
     except BaseException:
         # A Python-side fault (bug, I/O, memory) propagates so that Dask retries the task.
@@ -738,12 +736,15 @@ def main(argv=None):
         print(f"  failed run {r['run_index']}: {r['error']}", flush=True)
 
     if not a.no_reduce:
-        import subprocess
         cmd = [a.sixdof, "montecarlo", "reduce", a.plan, out_dir]
         p = subprocess.run(cmd)
         if p.returncode != 0:
             print(f"error: {' '.join(cmd)} exited with status {p.returncode}", file=sys.stderr)
             return 1
+    if failed:
+        # As `sixdof montecarlo run`: every result is written, and the status says some failed.
+        print(f"error: {len(failed)} run(s) failed (see {os.path.join(out_dir, 'status.json')})", file=sys.stderr)
+        return 1
     return 0
 
 
