@@ -78,6 +78,7 @@ def main():
     ap.add_argument("--workers", type=int, default=2, help="Dask workers and in-process threads (default 2)")
     ap.add_argument("--fmu", default=os.path.join(ROOT, "target", "fmu", "SixDof.fmu"))
     ap.add_argument("--sixdof", default=os.path.join(ROOT, "target", "release", "sixdof"))
+    ap.add_argument("--runs-per-task", type=int, default=1, help="passed to montecarlo_dask.py (default 1)")
     ap.add_argument("--keep", help="directory for the plan and both results (default: a temporary one, removed)")
     a = ap.parse_args()
 
@@ -105,15 +106,17 @@ def main():
     dask_dir = os.path.join(work, "dask")
     out, wall, cpu = timed([sys.executable, os.path.join(ROOT, "scripts", "montecarlo_dask.py"), plan,
                             "--out-dir", dask_dir, "--workers", str(a.workers), "--fmu", a.fmu,
-                            "--sixdof", a.sixdof, "--quiet", "--no-reduce"])
+                            "--sixdof", a.sixdof, "--quiet", "--no-reduce", "--runs-per-task", str(a.runs_per_task)])
     m = re.search(r"([0-9.]+) s running \(([0-9.]+) runs/s\), ([0-9.]+) s cluster start, ([0-9.]+) s cluster close, "
                   r"([0-9.]+) s writing", out)
     if not m:
         raise SystemExit(f"cannot read the Dask rate from:\n{out}")
     dask_rate = float(m.group(2))
-    print(f"Dask LocalCluster ({a.workers} workers, FMU through fmpy): {dask_rate:.3f} runs/s (runs {float(m.group(1)):.1f} s; "
+    client_cpu = re.search(r"client and scheduler ([0-9.]+) s CPU", out)
+    print(f"Dask LocalCluster ({a.workers} workers, {a.runs_per_task} run(s) per task, FMU through fmpy): {dask_rate:.3f} runs/s (runs {float(m.group(1)):.1f} s; "
           f"cluster start {float(m.group(3)):.1f} s, close {float(m.group(4)):.1f} s, merge {float(m.group(5)):.1f} s; "
-          f"command {wall:.1f} s wall, {cpu:.1f} s CPU = {cpu / a.runs * 1e3:.1f} ms CPU/run); load average: {loadavg()}",
+          f"command {wall:.1f} s wall, {cpu:.1f} s CPU = {cpu / a.runs * 1e3:.1f} ms CPU/run, of which client and scheduler "
+          f"{client_cpu.group(1) if client_cpu else '?'} s); load average: {loadavg()}",
           flush=True)
     print(f"ratio Dask / in-process: {dask_rate / rust_rate:.3f} (goal >= 0.8)", flush=True)
 

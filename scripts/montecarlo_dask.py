@@ -406,6 +406,12 @@ def run_one(campaign_id, run_index, values):
         raise
 
 
+def run_many(campaign_id, rows):
+    """Several plan rows, [(run_index, values), ...], one after the other on one worker (one task:
+    the scheduling cost is paid once for all of them). Each run announces its own attempt."""
+    return [run_one(campaign_id, i, v) for i, v in rows]
+
+
 def _free_quietly(s):
     try:
         s.fmi2FreeInstance(s.component)
@@ -512,6 +518,12 @@ def write_outputs(out_dir, spool, schema, run_indices, done_set, n_samples, writ
         os.remove(csv_path)  # a stale one from an earlier, larger-or-smaller campaign
 
 
+def _cpu_self():
+    import resource
+    r = resource.getrusage(resource.RUSAGE_SELF)
+    return r.ru_utime + r.ru_stime
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("plan", help="PLAN.json written by `sixdof montecarlo plan`")
@@ -527,6 +539,9 @@ def main(argv=None):
     ap.add_argument("--retries", type=int, default=2, help="retries of a task that raised a Python exception (default 2)")
     ap.add_argument("--allowed-failures", type=int, default=3,
                     help="LocalCluster: times a run may lose its worker before it is failed (default 3)")
+    ap.add_argument("--runs-per-task", type=int, default=1,
+                    help="plan rows per Dask task (default 1; more amortise the per-task cost of short runs, "
+                         "and a worker lost mid-task reruns the task's runs)")
     ap.add_argument("--batch", type=int, default=64, help="runs per spool batch written to disk (default 64)")
     ap.add_argument("--max-in-flight", type=int, default=0,
                     help="runs submitted but not yet gathered (default max(64, 8 x worker threads))")
@@ -548,8 +563,9 @@ def main(argv=None):
     if not a.no_reduce and not os.access(a.sixdof, os.X_OK):
         print(f"error: --sixdof {a.sixdof}: not an executable (cargo build --release)", file=sys.stderr)
         return 1
-    if a.workers < 1 or a.batch < 1 or a.retries < 0 or a.allowed_failures < 0:
-        print("error: --workers and --batch must be >= 1, --retries and --allowed-failures >= 0", file=sys.stderr)
+    if a.workers < 1 or a.batch < 1 or a.runs_per_task < 1 or a.retries < 0 or a.allowed_failures < 0:
+        print("error: --workers, --batch and --runs-per-task must be >= 1, --retries and --allowed-failures >= 0",
+              file=sys.stderr)
         return 1
 
     c = plan["campaign"]
@@ -613,7 +629,15 @@ def main(argv=None):
 
     try:
         client.subscribe_topic(attempt_topic, on_attempt)
-        plugin = SixDofFmuPlugin(campaign_id, None if a.shared_fmu else fmu_bytes,
+        # The worker code by reference: this file as the module `montecarlo_dask` (uploaded to
+        # the workers; a LocalCluster's find it on their sys.path already). Pickled by value,
+        # as __main__'s functions are, every task would rebuild the function and its classes
+        # on the worker (about as much CPU as a 1 h case-2 run).
+        if a.scheduler:
+            client.upload_file(os.path.abspath(__file__))
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        import montecarlo_dask as worker_code
+        plugin = worker_code.SixDofFmuPlugin(campaign_id, None if a.shared_fmu else fmu_bytes,
                                  os.path.abspath(a.fmu), ctx)
         # Every current worker runs setup now (a plan error surfaces here); later ones on joining.
         client.register_plugin(plugin, name=worker_plugin_name)
@@ -626,46 +650,55 @@ def main(argv=None):
                   f"{client.scheduler.address}, FMU sha256 {fmu_sha[:16]} ({'shared path' if a.shared_fmu else 'shipped'})",
                   flush=True)
 
-        def submit(k):
-            r = rows[k]
-            return client.submit(run_one, campaign_id, r["run_index"], r["values"],
-                                 key=f"{KEY_PREFIX}{r['run_index']}-{campaign_id}",
-                                 retries=a.retries, pure=False)
+        # Tasks of --runs-per-task consecutive plan rows; task_runs[key] = their run indices.
+        task_runs = {}
+        chunks = [rows[k:k + a.runs_per_task] for k in range(0, n_runs, a.runs_per_task)]
 
-        next_row = 0
+        def submit(c):
+            idx = [r["run_index"] for r in chunks[c]]
+            key = f"{KEY_PREFIX}{idx[0]}-{campaign_id}"
+            task_runs[key] = idx
+            return client.submit(worker_code.run_many, campaign_id, [(r["run_index"], r["values"]) for r in chunks[c]],
+                                 key=key, retries=a.retries, pure=False)
+
+        next_chunk = 0
         ac = as_completed()
-        while next_row < n_runs and next_row < in_flight:
-            ac.add(submit(next_row))
-            next_row += 1
+        while next_chunk < len(chunks) and next_chunk * a.runs_per_task < in_flight:
+            ac.add(submit(next_chunk))
+            next_chunk += 1
         gathered = 0
         last_print = time.perf_counter()
         for fut in ac:
             key = fut.key
-            i = int(key[len(KEY_PREFIX):].split("-")[0])
+            idx = task_runs.pop(key)
             try:
-                res = fut.result()
+                results = fut.result()
             except distributed.KilledWorker as e:
-                res = {"run_index": i, "status": "failed",
-                       "error": f"the run's worker died {a.allowed_failures + 1} time(s) (Dask KilledWorker): {e}"}
+                results = [{"run_index": i, "status": "failed",
+                            "error": f"the run's worker died {a.allowed_failures + 1} time(s) (Dask KilledWorker): {e}"}
+                           for i in idx]
             except Exception as e:
-                res = {"run_index": i, "status": "failed",
-                       "error": f"the task raised after {a.retries} retries: {type(e).__name__}: {e}"}
+                results = [{"run_index": i, "status": "failed",
+                            "error": f"the task raised after {a.retries} retries: {type(e).__name__}: {e}"}
+                           for i in idx]
             fut.release()
-            if res["run_index"] != i:
-                raise RuntimeError(f"task {key} returned run {res['run_index']}")
-            if i in done or i in failed:
-                duplicates += 1
-            elif res["status"] == "done":
-                done.add(i)
-                spool.add(i, res["samples"])
-            else:
-                failed[i] = res["error"]
-            gathered += 1
+            if [r["run_index"] for r in results] != idx:
+                raise RuntimeError(f"task {key} of runs {idx} returned runs {[r['run_index'] for r in results]}")
+            for res in results:
+                i = res["run_index"]
+                if i in done or i in failed:
+                    duplicates += 1
+                elif res["status"] == "done":
+                    done.add(i)
+                    spool.add(i, res["samples"])
+                else:
+                    failed[i] = res["error"]
+                gathered += 1
             if len(spool.pending) >= a.batch:
                 spool.flush()
-            if next_row < n_runs:
-                ac.add(submit(next_row))
-                next_row += 1
+            if next_chunk < len(chunks):
+                ac.add(submit(next_chunk))
+                next_chunk += 1
             now = time.perf_counter()
             if not a.quiet and (now - last_print > 5 or gathered == n_runs):
                 last_print = now
@@ -731,7 +764,7 @@ def main(argv=None):
           + (f", {duplicates} duplicate result(s) dropped" if duplicates else "")
           + f"; {elapsed_runs:.2f} s running ({n_runs / elapsed_runs if elapsed_runs > 0 else float('nan'):.3f} runs/s), "
           f"{t_cluster - t_start:.2f} s cluster start, {t_closed - t_runs:.2f} s cluster close, "
-          f"{t_written - t_closed:.2f} s writing", flush=True)
+          f"{t_written - t_closed:.2f} s writing; client and scheduler {_cpu_self():.1f} s CPU", flush=True)
     for r in status["failed"][:10]:
         print(f"  failed run {r['run_index']}: {r['error']}", flush=True)
 
