@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
-"""Executes a sixdof Monte Carlo plan on a Dask distributed cluster, one FMU run per task.
+"""Executes a sixdof Monte Carlo plan on a Dask distributed cluster, FMU runs as tasks.
 
 Usage:
     python3 scripts/montecarlo_dask.py PLAN.json --out-dir DIR [--scheduler ADDRESS]
-        [--fmu PATH] [--workers N] [--sixdof PATH] [--shared-fmu]
+        [--fmu PATH] [--workers N] [--sixdof PATH] [--shared-fmu] [--runs-per-task N]
 
-PLAN.json is written by `sixdof montecarlo plan` (format "sixdof-montecarlo-plan/1"; the
-contract is docs of issue 18). Without --scheduler a LocalCluster of --workers single-threaded
+PLAN.json is written by `sixdof montecarlo plan` (format "sixdof-montecarlo-plan/1"; plan and
+results directory as docs/montecarlo.md describes them). Without --scheduler a LocalCluster of --workers single-threaded
 worker processes runs on this machine; with it, the plan runs on the existing cluster at
 ADDRESS (tcp://host:8786, or a dask-jobqueue cluster's `scheduler_address`).
 
@@ -24,17 +24,19 @@ DIR/status.json; at the end `sixdof montecarlo reduce PLAN.json DIR` writes runs
 
 Reliability:
 - a run whose worker dies (process exit, OOM kill, lost node) is rescheduled by Dask up to
-  `distributed.scheduler.allowed-failures` times (--allowed-failures), and a run whose task
-  raises a Python exception (not an FMU error) is retried --retries times; every attempt is
-  counted by a scheduler plugin, and runs with more than one attempt are listed in
-  status.json "retried";
+  `distributed.scheduler.allowed-failures` times (--allowed-failures on a LocalCluster; an
+  existing cluster's own setting otherwise), and a run whose task raises a Python exception
+  (not an FMU error) is retried --retries times; every attempt announces itself to the client
+  (a synchronous scheduler event) before it starts, and runs with more than one attempt are
+  listed in status.json "retried" with their count;
 - a run whose FMU returns fmi2Error/fmi2Fatal is recorded as failed with the FMU's log
   messages and not retried (the same inputs fail the same way);
 - results are deduplicated by run_index when gathered, and the set of run indices written
   (done + failed) must equal the plan's, or the script fails.
 
 Exit status: 0 when every run is done; 1 when some failed (every result and status.json are
-written all the same, as `sixdof montecarlo run` does) or on a usage, plan, cluster or I/O error. Needs `pip install dask distributed pyarrow fmpy`.
+written all the same, as `sixdof montecarlo run` does) or on a usage, plan, cluster or I/O
+error. Needs `pip install dask distributed pyarrow fmpy`.
 
 Test hook: SIXDOF_MC_DIE_AT_RUN="I:MARKER[:DELAY_S]" makes a worker process exit (os._exit)
 DELAY_S seconds into its first attempt at run I; that attempt creates the file MARKER (so the
