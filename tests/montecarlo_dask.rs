@@ -371,3 +371,78 @@ fn a_run_whose_fmu_fails_is_recorded_once_with_the_fmu_message() {
     assert_bit_identical(&rust, &dask);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_scenario_base_with_load_dispersions_is_bit_identical_too() {
+    python_has_the_modules();
+    let _one = CLUSTER.lock().unwrap_or_else(|e| e.into_inner());
+    let dir = scratch("scenario-loads");
+    // Case 9D's torque and force, moved to 60–240 s so that 5 min cover them; the plan then
+    // carries the whole scenario (`scenario_toml`), which each executor writes to a file.
+    let o = Command::new(SIXDOF).args(["show", "9D"]).output().unwrap();
+    assert!(o.status.success(), "{}", text(&o));
+    let scenario = String::from_utf8(o.stdout)
+        .unwrap()
+        .replace("start_s = 1000.0", "start_s = 60.0")
+        .replace("end_s = 2000.0", "end_s = 240.0");
+    assert_eq!(scenario.matches("start_s = 60.0").count(), 2, "{scenario}");
+    std::fs::write(dir.join("9d-early.toml"), scenario).unwrap();
+    let plan = plan(
+        &dir,
+        r#"
+name = "dask-scenario-loads"
+seed = 3
+runs = 8
+scenario = "9d-early.toml"
+stop_time_s = 300.0
+output_interval_s = 30.0
+outputs = ["eiPosition_m_X", "eiVelocity_m_s_Y", "bodyAngularVelocityWrtEi_rad_s_Roll", "q_eiToBody_z"]
+
+[[loads]]
+index = 0
+magnitude = { dist = "normal", sigma = 1.0 }
+direction_rad = [{ dist = "normal", sigma = 0.05 }, { dist = "normal", sigma = 0.05 }, { dist = "normal", sigma = 0.05 }]
+start_s = { dist = "uniform", min = -10.0, max = 10.0 }
+
+[[loads]]
+index = 1
+magnitude = { dist = "normal", sigma = 1.0 }
+"#,
+    );
+    let p: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&plan).unwrap()).unwrap();
+    assert!(
+        p["campaign"]["base"]["scenario_toml"].is_string(),
+        "{}",
+        p["campaign"]["base"]
+    );
+    assert_eq!(p["parameters"].as_array().unwrap().len(), 8);
+    let rust = dir.join("rust");
+    let dask = dir.join("dask");
+    assert!(run_in_process(&plan, &rust).status.success());
+    let o = run_dask(&plan, &dask, &[]);
+    assert!(
+        o.status.success(),
+        "montecarlo_dask.py failed:\n{}",
+        text(&o)
+    );
+    assert_bit_identical(&rust, &dask);
+    assert!(
+        std::fs::read(rust.join("timeseries.csv")).unwrap()
+            == std::fs::read(dask.join("timeseries.csv")).unwrap(),
+        "timeseries.csv differs between the executors"
+    );
+    // The loads act: the dispersed torque changes the body rate from run to run.
+    let csv = std::fs::read_to_string(dask.join("timeseries.csv")).unwrap();
+    let last_rates: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .filter(|l| l.split(',').nth(1) == Some("300.0"))
+        .map(|l| l.split(',').nth(4).unwrap())
+        .collect();
+    assert_eq!(
+        last_rates.len(),
+        8,
+        "final body rates per run: {last_rates:?}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
