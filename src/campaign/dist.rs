@@ -244,13 +244,13 @@ fn erf_series(z: f64) -> f64 {
     let z2 = z * z;
     let mut term = z; // (−1)ⁿ z^(2n+1) / n!
     let mut sum = z;
-    let mut n = 0.0;
-    loop {
-        n += 1.0;
+    // At most ~60 terms for |z| < 2.5 (z^(2n+1)/n! < 1e-17 by then); `<=` ends z = 0 at once.
+    for n in 1..200 {
+        let n = n as f64;
         term *= -z2 / n;
         let t = term / (2.0 * n + 1.0);
         sum += t;
-        if t.abs() < 1e-17 * sum.abs() {
+        if t.abs() <= 1e-17 * sum.abs() {
             break;
         }
     }
@@ -342,6 +342,7 @@ mod tests {
         // Φ(x) to 15 digits (e.g. Abramowitz & Stegun table 26.1; NIST DLMF 7.2).
         for (x, p) in [
             (0.0, 0.5),
+            (1e-300, 0.5),
             (1.0, 0.841_344_746_068_542_9),
             (-1.5, 0.066_807_201_268_858_06),
             (2.0, 0.977_249_868_051_820_8),

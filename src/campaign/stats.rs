@@ -160,7 +160,7 @@ pub fn f_cdf(x: f64, d1: f64, d2: f64) -> f64 {
 /// the last bit).
 fn invert_cdf(p: f64, cdf: impl Fn(f64) -> f64) -> f64 {
     let (mut lo, mut hi) = (0.0, 1.0);
-    while cdf(hi) < p {
+    while cdf(hi) < p && hi < 1e300 {
         lo = hi;
         hi *= 2.0;
     }
