@@ -459,3 +459,96 @@ fn bad_dispersion_files_are_named() {
         plan(&head.replace("output_interval_s = 60.0", "output_interval_s = 7.0")).unwrap_err();
     assert!(err.contains("not a multiple of output_interval_s"), "{err}");
 }
+
+/// A campaign end to end through the CLI functions (plan → run → reduce → report): the
+/// results directory follows the contract, and report.html has its figures: one percentile
+/// band per output (the 0.135 % curve below the median below the 99.865 % one at every
+/// sample), the LVLH scatter with its 3σ ellipse, a histogram per figure of merit, the
+/// dispersion table.
+#[test]
+fn campaign_results_and_report() {
+    use sixdof::campaign::{report, results};
+    let toml = "name = \"report\"\nseed = 5\nruns = 30\ncase = \"2\"\nstop_time_s = 300.0\noutput_interval_s = 60.0\n[initial_state]\nposition_lvlh_m = [{ dist = \"normal\", sigma = 100.0 }, { dist = \"normal\", sigma = 50.0 }, { dist = \"normal\", sigma = 20.0 }]\n[attitude]\nerror_body_rad = [{ dist = \"normal\", sigma = 0.01 }, { dist = \"uniform\", min = -0.01, max = 0.01 }, { dist = \"normal\", sigma = 0.01 }]\n";
+    let plan = plan(toml).unwrap();
+    let dir = std::env::temp_dir().join(format!("sixdof-mc-report-{}", std::process::id()));
+    let ex = Executor::new(&plan, data(), &dir).unwrap();
+    let out = ex.run_all(&plan, 2, None, &|| {}).unwrap();
+    results::write_raw(&dir, &plan, &out, "rust-rayon").unwrap();
+    let runs = results::reduce(&plan, &dir, &ex).unwrap();
+    let ts = results::read_parquet(&dir.join("timeseries.parquet")).unwrap();
+    // Contract: run_index, time_s, the outputs; 30 runs × 6 samples; the CSV copy.
+    assert_eq!(
+        ts.names[..2],
+        ["run_index".to_string(), "time_s".to_string()]
+    );
+    assert_eq!(ts.names[2..], plan.campaign.outputs[..]);
+    assert_eq!(ts.rows(), 30 * 6);
+    assert!(dir.join("timeseries.csv").is_file() && dir.join("runs.csv").is_file());
+    let status: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("status.json")).unwrap()).unwrap();
+    assert_eq!(
+        (status["runs"].as_u64(), status["done"].as_u64()),
+        (Some(30), Some(30))
+    );
+    assert_eq!(status["executor"], "rust-rayon");
+    assert_eq!(runs.rows(), 30);
+    assert_eq!(
+        results::read_parquet(&dir.join("runs.parquet")).unwrap(),
+        runs,
+        "runs.parquet reads back what was written"
+    );
+    // The attitude error of a run is its pointing error at t = 0, so the max is at least |δθ|.
+    let q = |n: &str| runs.column(n).unwrap().f64s().unwrap().to_vec();
+    let worst = q("fom_max_pointing_error_deg");
+    assert!(worst.iter().all(|w| *w > 0.0 && *w < 10.0), "{worst:?}");
+
+    let html = report::report_html(&plan, &ts, &runs).unwrap();
+    std::fs::write(dir.join("report.html"), &html).unwrap();
+    assert_eq!(
+        html.matches("<figure class=\"band\"").count(),
+        plan.campaign.outputs.len()
+    );
+    assert_eq!(html.matches("<figure class=\"scatter\"").count(), 2);
+    assert!(html.contains("3σ ellipse"));
+    let foms = runs.names.iter().filter(|n| n.starts_with("fom_")).count();
+    assert_eq!(foms, 5);
+    assert_eq!(html.matches("<figure class=\"histogram\"").count(), foms);
+    assert!(html.contains("<table id=\"dispersions\">"));
+    assert_eq!(
+        html.matches("<tr><td>").count(),
+        6,
+        "one table row per dispersed quantity"
+    );
+    assert!(html.contains("U[-0.01, 0.01]"));
+    assert!(!html.contains("plot failed"));
+    for j in 0..plan.campaign.outputs.len() {
+        let (t, b) = report::percentile_bands(&plan, &ts, j).unwrap();
+        assert_eq!(t.len(), 6);
+        for k in 0..t.len() {
+            assert!(
+                b[0][k] <= b[1][k] && b[1][k] <= b[2][k],
+                "output {j} sample {k}"
+            );
+        }
+    }
+    // At t = 0 the position band is that of the plan's initial positions (30 values: the
+    // median is the mean of the 15th and 16th, the 0.135/99.865 % points ~ the extremes).
+    let (_, b) = report::percentile_bands(&plan, &ts, 0).unwrap();
+    let j = plan
+        .parameters
+        .iter()
+        .position(|p| p.name == "initialPositionEi_m_X")
+        .unwrap();
+    let mut x0: Vec<f64> = plan.rows.iter().map(|r| r.values[j]).collect();
+    x0.sort_by(|a, b| a.total_cmp(b));
+    assert_eq!(b[1][0], 0.5 * (x0[14] + x0[15]));
+    assert!(b[0][0] >= x0[0] && b[0][0] < x0[1] && b[2][0] <= x0[29] && b[2][0] > x0[28]);
+    // The 3σ ellipse of points drawn from a known covariance encloses ~98.9 % of them.
+    let e = report::ellipse_3sigma(&[0.0, 1.0, 0.0, -1.0], &[1.0, 0.0, -1.0, 0.0]);
+    assert!(
+        (e[0].0 - 3.0 * (2.0f64 / 3.0).sqrt()).abs() < 1e-12,
+        "{:?}",
+        e[0]
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
