@@ -326,7 +326,24 @@ pub fn report_html(plan: &Plan, ts: &Table, runs: &Table) -> Result<String, Stri
     ];
     let labels = ["0.135 %", "median", "99.865 %"];
     for (j, o) in c.outputs.iter().enumerate() {
-        let (t, bands) = percentile_bands(plan, ts, j)?;
+        let (t, mut bands) = percentile_bands(plan, ts, j)?;
+        // A spread far below the value (positions on an orbit) reads only as deviations: plot
+        // the band minus the median then, and say so.
+        let width = (0..t.len())
+            .map(|k| bands[2][k] - bands[0][k])
+            .fold(0.0, f64::max);
+        let size = bands[1].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let title = if width < 1e-3 * size {
+            let median = bands[1].clone();
+            for b in bands.iter_mut() {
+                for (x, m) in b.iter_mut().zip(&median) {
+                    *x -= m;
+                }
+            }
+            format!("{o} − median")
+        } else {
+            o.clone()
+        };
         let curves: Vec<Curve> = bands
             .iter()
             .enumerate()
@@ -341,7 +358,7 @@ pub fn report_html(plan: &Plan, ts: &Table, runs: &Table) -> Result<String, Stri
             h,
             "<figure class=\"band\" data-output=\"{}\">{}</figure>",
             esc(o),
-            plot_curves(o, "", &curves)
+            plot_curves(&title, "", &curves)
         );
     }
     let f = |n: &str| -> Option<Vec<f64>> {
