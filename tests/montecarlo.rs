@@ -524,11 +524,8 @@ fn campaign_results_and_report() {
     for j in 0..plan.campaign.outputs.len() {
         let (t, b) = report::percentile_bands(&plan, &ts, j).unwrap();
         assert_eq!(t.len(), 6);
-        for k in 0..t.len() {
-            assert!(
-                b[0][k] <= b[1][k] && b[1][k] <= b[2][k],
-                "output {j} sample {k}"
-            );
+        for (k, ((lo, med), hi)) in b[0].iter().zip(&b[1]).zip(&b[2]).enumerate() {
+            assert!(lo <= med && med <= hi, "output {j} sample {k}");
         }
     }
     // At t = 0 the position band is that of the plan's initial positions (30 values: the

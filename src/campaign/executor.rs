@@ -124,9 +124,11 @@ impl Executor {
         let mut inst = Instance::new("montecarlo", self.data_dir.clone(), false, sink);
         let e = |f: fmi2_export::Failure| f.message;
         match (&self.base_case, &self.base_file) {
-            (Some(c), _) => inst.set_string(&[VR_CASE], &[c.clone()]).map_err(e)?,
+            (Some(c), _) => inst
+                .set_string(&[VR_CASE], std::slice::from_ref(c))
+                .map_err(e)?,
             (_, Some(p)) => inst
-                .set_string(&[VR_SCENARIO_FILE], &[p.clone()])
+                .set_string(&[VR_SCENARIO_FILE], std::slice::from_ref(p))
                 .map_err(e)?,
             _ => unreachable!("a base is set"),
         };

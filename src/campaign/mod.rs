@@ -10,7 +10,7 @@
 //! * [`results`]: the results directory (Parquet/CSV time series, `status.json`, the per-run
 //!   table of [`results::reduce`]).
 //! * [`stats`]: sampling statistics and the reference distributions of the tests.
-//! * [`report`]: `report.html`.
+//! * [`report`]: the `report.html` page.
 //!
 //! Layer: on top of [`crate::fmi2`] (same layer as [`crate::verify`], whose plots it uses).
 
