@@ -335,9 +335,16 @@ mod tests {
             let q = chi2_quantile(0.99, k);
             assert!((q - x).abs() < 1.5e-3, "χ²({k}) 0.99 = {q}, table {x}");
         }
-        for (d1, d2, x) in [(5.0, 10.0, 5.636), (6.0, 100.0, 3.018), (1.0, 20.0, 8.096)] {
+        // F tables give 3–4 digits; F(1, n) = t²(n) at 0.995 (2.845² = 8.096) and F(6, ∞) =
+        // χ²(6)/6 = 2.802.
+        for (d1, d2, x, tol) in [
+            (5.0, 10.0, 5.636, 1.5e-3),
+            (6.0, 120.0, 2.96, 6e-3),
+            (1.0, 20.0, 8.096, 1.5e-3),
+            (6.0, 1e6, 16.812 / 6.0, 1e-3),
+        ] {
             let q = f_quantile(0.99, d1, d2);
-            assert!((q - x).abs() < 1.5e-3, "F({d1},{d2}) 0.99 = {q}, table {x}");
+            assert!((q - x).abs() < tol, "F({d1},{d2}) 0.99 = {q}, table {x}");
         }
         assert!((ln_gamma(0.5) - std::f64::consts::PI.sqrt().ln()).abs() < 1e-14);
         assert!((ln_gamma(10.0) - 362_880f64.ln()).abs() < 1e-12);
