@@ -26,9 +26,10 @@ Reliability:
 - a run whose worker dies (process exit, OOM kill, lost node) is rescheduled by Dask up to
   `distributed.scheduler.allowed-failures` times (--allowed-failures on a LocalCluster; an
   existing cluster's own setting otherwise), and a run whose task raises a Python exception
-  (not an FMU error) is retried --retries times; every attempt announces itself to the client
-  (a synchronous scheduler event) before it starts, and runs with more than one attempt are
-  listed in status.json "retried" with their count;
+  (not an FMU error) is retried --retries times; every attempt of a task announces its runs
+  to the client (one synchronous scheduler event per task) before the first starts, and runs
+  with more than one attempt are listed in status.json "retried" with their count (a task
+  rerun after its worker died counts all its --runs-per-task runs: they all run again);
 - a run whose FMU returns fmi2Error/fmi2Fatal is recorded as failed with the FMU's log
   messages and not retried (the same inputs fail the same way);
 - results are deduplicated by run_index when gathered, and the set of run indices written
@@ -313,10 +314,6 @@ def run_one(campaign_id, run_index, values):
     """One plan row through the FMU. Returns a dict: run_index, status "done" with the
     samples (float64 array, rows = sample times, columns = time_s then the outputs), or
     status "failed" with the FMU's error and log messages."""
-    # Every attempt announces itself before it starts: a synchronous message to the scheduler,
-    # which forwards it to the client's subscription, so an attempt whose worker then dies is
-    # still counted (a batched worker event could die with the process).
-    distributed.get_client().log_event(f"{ATTEMPT_TOPIC}-{campaign_id}", run_index)
     _die_if_asked(run_index)
     worker = distributed.get_worker()
     plug = worker.plugins[f"{PLUGIN_NAME}-{campaign_id}"]
@@ -410,7 +407,16 @@ def run_one(campaign_id, run_index, values):
 
 def run_many(campaign_id, rows):
     """Several plan rows, [(run_index, values), ...], one after the other on one worker (one task:
-    the scheduling cost is paid once for all of them). Each run announces its own attempt."""
+    the scheduling cost is paid once for all of them).
+
+    Every attempt of the task announces itself before its first run starts, naming every run
+    it holds: a synchronous message to the scheduler, which forwards it to the client's
+    subscription, so an attempt whose worker then dies is still counted (a batched worker
+    event could die with the process). One round trip per task, not per run: it costs the
+    worker about as much CPU as the scheduling of a task, and blocks its thread meanwhile. A
+    task retried after its worker died reruns all its runs, and each is counted as attempted
+    again (with one run per task, the default, the count is exact per run)."""
+    distributed.get_client().log_event(f"{ATTEMPT_TOPIC}-{campaign_id}", [i for i, _ in rows])
     return [run_one(campaign_id, i, v) for i, v in rows]
 
 
@@ -607,7 +613,10 @@ def main(argv=None):
             client = Client(a.scheduler)
         else:
             # The scheduler runs in this process: its config is ours.
-            dask.config.set({"distributed.scheduler.allowed-failures": a.allowed_failures})
+            # The workers' statistical profiler (a thread sampling every stack 100 times a
+            # second) costs each run a few ms of worker CPU and nothing here reads it.
+            dask.config.set({"distributed.scheduler.allowed-failures": a.allowed_failures,
+                             "distributed.worker.profile.enabled": False})
             cluster = LocalCluster(n_workers=a.workers, threads_per_worker=1, processes=True,
                                    dashboard_address=None,
                                    silence_logs=logging.INFO if a.verbose else logging.ERROR)
@@ -625,9 +634,10 @@ def main(argv=None):
     attempts_lock = threading.Lock()
 
     def on_attempt(event):
-        _, i = event
+        _, idx = event
         with attempts_lock:
-            attempts[i] = attempts.get(i, 0) + 1
+            for i in idx:
+                attempts[i] = attempts.get(i, 0) + 1
 
     try:
         client.subscribe_topic(attempt_topic, on_attempt)
