@@ -49,6 +49,33 @@ pub fn rem_euclid_near(x: f64, m: f64) -> f64 {
     }
 }
 
+/// `x.rem_euclid(m)` for `m > 0`, bit for bit, without the `fmod` call when `2m ≤ x < 256m`
+/// (the MET's solar longitude and sidereal angle: a few hundred radians, tens of thousands of
+/// degrees). `fmod` is exact, and so is this: `m = m_hi + m_lo`, `m_hi` with the low 8
+/// mantissa bits cleared. With `n < 256`, `n·m_hi` (≤ 53 bits) and `n·m_lo` (≤ 16 bits) are
+/// exact; `x − n·m_hi` is a multiple of ulp(x) below 2m in magnitude, so exact (x ≥ 2m makes
+/// ulp(x) ≥ 2 ulp(m)); the last subtraction's exact value `x − n·m` is the remainder `fmod`
+/// returns, representable, so rounding leaves it. The quotient `n = ⌊x/m⌋` from the rounded
+/// division can be one too large, never too small: then the result is negative and `n − 1` is
+/// used. Outside the range (and for NaN) it takes `rem_euclid`.
+#[inline]
+pub fn rem_euclid_exact(x: f64, m: f64) -> f64 {
+    if x >= 2.0 * m && x < 256.0 * m {
+        let m_hi = f64::from_bits(m.to_bits() & !0xFF);
+        let m_lo = m - m_hi;
+        let reduce = |n: f64| (x - n * m_hi) - n * m_lo;
+        let n = floor_f64(x / m);
+        let r = reduce(n);
+        if r < 0.0 {
+            reduce(n - 1.0)
+        } else {
+            r
+        }
+    } else {
+        x.rem_euclid(m)
+    }
+}
+
 /// An angle wrapped to (−π, π].
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
@@ -315,6 +342,40 @@ mod tests {
             }
         }
         assert!(floor_f64(f64::NAN).is_nan() && rem_euclid_near(f64::NAN, tau).is_nan());
+    }
+
+    #[test]
+    fn exact_reduction_is_rem_euclid_bit_for_bit() {
+        let tau = std::f64::consts::TAU;
+        // Edges of the fast range, multiples of m and their neighbours, then a spread over it
+        // and beyond (xorshift), for the moduli MET uses and an awkward one.
+        for m in [tau, 360.0, 1.0, 0.1, 1e-3 * std::f64::consts::E] {
+            let mut xs = vec![0.0, m, 2.0 * m, 256.0 * m, -3.0 * m, 1e300, f64::INFINITY];
+            for k in 2..256 {
+                let x = k as f64 * m;
+                xs.extend([
+                    x,
+                    f64::from_bits(x.to_bits() - 1),
+                    f64::from_bits(x.to_bits() + 1),
+                ]);
+            }
+            let mut u: u64 = 0x2545_F491_4F6C_DD1D;
+            for _ in 0..100_000 {
+                u ^= u << 13;
+                u ^= u >> 7;
+                u ^= u << 17;
+                let frac = (u >> 11) as f64 / (1u64 << 53) as f64;
+                xs.push(m * 300.0 * frac);
+            }
+            for &x in &xs {
+                assert_eq!(
+                    rem_euclid_exact(x, m).to_bits(),
+                    x.rem_euclid(m).to_bits(),
+                    "rem_euclid {x:e} mod {m}"
+                );
+            }
+            assert!(rem_euclid_exact(f64::NAN, m).is_nan());
+        }
     }
 
     #[test]

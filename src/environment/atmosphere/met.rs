@@ -39,7 +39,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 use super::AtmosphereError;
 use crate::frames::geodetic::Geodetic;
 use crate::frames::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
-use crate::math::{floor_f64, wrap_pi};
+use crate::math::{floor_f64, rem_euclid_exact, wrap_pi};
 
 /// Lowest altitude of the model, m.
 pub const MET_MIN_ALTITUDE_M: f64 = 90_000.0;
@@ -414,8 +414,9 @@ pub fn solar_angles_memo(
             let t = day.t_centuries;
             // Days since 1956-12-31 0h UTC.
             let fmjd = jd_midnight - 2_435_838.5 + fraction_of_day;
-            let lambda = (0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407)
-                .rem_euclid(TAU);
+            let lambda = 0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407;
+            // Exactly `rem_euclid` (the argument is a few hundred radians), without `fmod`.
+            let lambda = rem_euclid_exact(lambda, TAU);
             let (sin_lambda, cos_lambda) = lambda.sin_cos();
             let declination = (sin_lambda * day.sin_eps).asin();
             let right_ascension = (day.cos_eps * sin_lambda).atan2(cos_lambda);
@@ -424,13 +425,13 @@ pub fn solar_angles_memo(
                 99.690_983_3 + 36_000.768_92 * t + 0.000_387_08 * t * t + 0.250_684_477 * minutes;
             (
                 declination,
-                wrap_pi(gmst_deg.rem_euclid(360.0) * deg - right_ascension),
+                wrap_pi(rem_euclid_exact(gmst_deg, 360.0) * deg - right_ascension),
             )
         }
         SolarPositionModel::MetV2 => {
             let n = jd_midnight + fraction_of_day - JD_J2000;
-            let l = (280.460 + 0.985_647_4 * n).rem_euclid(360.0);
-            let g = ((357.528 + 0.985_600_3 * n).rem_euclid(360.0)) * deg;
+            let l = rem_euclid_exact(280.460 + 0.985_647_4 * n, 360.0);
+            let g = rem_euclid_exact(357.528 + 0.985_600_3 * n, 360.0) * deg;
             let lambda = (l + 1.915 * g.sin() + 0.020 * (2.0 * g).sin()) * deg;
             let eps = (23.439 - 0.000_000_4 * n) * deg;
             let declination = (eps.sin() * lambda.sin()).asin();
