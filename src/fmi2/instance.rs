@@ -345,10 +345,12 @@ impl Instance {
                     Some(Value::Real(x)) if !self.params_from_sim() => *x,
                     _ => get(&*self.scenario_value(f, v)?),
                 },
+                // A scenario without loads[k] reads 0, the declared start value: masters read
+                // every parameter (libcosim does at initialization), and that is no error;
+                // setting it is.
                 Access::Load { k, field } => match self.params.overrides.get(vr) {
                     Some(Value::Real(x)) if !self.params_from_sim() => *x,
-                    _ => variables::load_get(&*self.scenario_value(f, v)?, k, field)
-                        .map_err(|e| Failure::error(format!("{f}: {} (vr {vr}): {e}", v.name)))?,
+                    _ => variables::load_get(&*self.scenario_value(f, v)?, k, field).unwrap_or(0.0),
                 },
                 _ => unreachable!("real variable with non-real access"),
             };

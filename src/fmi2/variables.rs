@@ -132,8 +132,8 @@ pub enum Access {
     /// The `internalLoads` boolean parameter.
     InternalLoads,
     /// A real parameter of the scenario's scheduled load `loads[k]`: field 0..3 value X/Y/Z,
-    /// 3 start time, 4 end time. Reading or setting it on a scenario without `loads[k]` is an
-    /// error naming the parameter.
+    /// 3 start time, 4 end time. Setting it on a scenario without `loads[k]` is an error naming
+    /// the parameter; reading it there gives 0 (its start value: masters read every parameter).
     Load { k: usize, field: usize },
 }
 
