@@ -54,7 +54,6 @@ enum Command {
     },
 }
 
-
 #[derive(Subcommand)]
 enum McCommand {
     /// Draw every run's dispersed inputs from a dispersion file (TOML) and write PLAN.json.
@@ -77,6 +76,10 @@ enum McCommand {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Finished runs held in memory before they are written (the memory bound; default
+        /// max(64, 16 × threads)).
+        #[arg(long)]
+        buffer_runs: Option<usize>,
     },
     /// Compute runs.parquet/runs.csv (final values, figures of merit) from a plan and the
     /// time series of either executor in DIR.
@@ -98,7 +101,6 @@ enum McCommand {
         threads: Vec<usize>,
     },
 }
-
 
 /// CPU time of this process, s (the steady measure on a loaded machine; wall time is not).
 fn process_cpu_s() -> f64 {
@@ -788,6 +790,7 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
             threads,
             run_index,
             quiet,
+            buffer_runs,
         } => {
             let p = read_plan(&plan)?;
             let ex = Executor::new(&p, data.clone(), &out_dir).map_err(anyhow::Error::msg)?;
@@ -806,27 +809,32 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
             );
             let threads = threads_or_all(threads);
             let start = std::time::Instant::now();
-            let outcomes = ex
-                .run_all(&p, threads, run_index, &|| pb.inc(1))
+            let buffer = buffer_runs.unwrap_or_else(|| results::default_buffer_runs(threads));
+            let sum =
+                results::run_streaming(&out_dir, &p, &ex, threads, run_index, buffer, &|| {
+                    pb.inc(1)
+                })
                 .map_err(anyhow::Error::msg)?;
             pb.finish_and_clear();
             let secs = start.elapsed().as_secs_f64();
-            results::write_raw(&out_dir, &p, &outcomes, "rust-rayon")
-                .map_err(anyhow::Error::msg)?;
-            let failed = outcomes
-                .iter()
-                .filter(|o| matches!(o, sixdof::campaign::executor::RunOutcome::Failed { .. }))
-                .count();
+            let runs = sum.done + sum.failed;
+            let failed = sum.failed;
             println!(
-                "{} run(s) in {secs:.1} s on {threads} thread(s) ({:.2} runs/s), {failed} failed: {}",
-                outcomes.len(),
-                outcomes.len() as f64 / secs,
+                "{runs} run(s) in {secs:.1} s on {threads} thread(s) ({:.2} runs/s), {failed} failed: {}",
+                runs as f64 / secs,
                 out_dir.display()
             );
-            if run_index.is_none() {
-                results::reduce(&p, &out_dir, &ex).map_err(anyhow::Error::msg)?;
-                println!("per-run table: {}", out_dir.join("runs.parquet").display());
-            }
+            // A replay's directory is complete for its one run: reduce over that row alone.
+            let reduced_plan = match run_index {
+                Some(i) => {
+                    let mut one = p.clone();
+                    one.rows.retain(|r| r.run_index == i);
+                    one
+                }
+                None => p.clone(),
+            };
+            results::reduce(&reduced_plan, &out_dir, &ex).map_err(anyhow::Error::msg)?;
+            println!("per-run table: {}", out_dir.join("runs.parquet").display());
             if failed > 0 {
                 bail!(
                     "{failed} run(s) failed (see {})",

@@ -549,3 +549,100 @@ fn campaign_results_and_report() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The streaming writer (issue 18 follow-up): a campaign larger than the buffer (23 runs
+/// through a 4-run buffer, 6 row groups, the last partial) writes the same time-series values,
+/// the same CSV bytes and the same runs table as one buffer holding the whole campaign, and the
+/// most runs held at once is the buffer. Both equal the runs collected in memory by
+/// `run_all` (the reference, itself checked against fmpy by tests/montecarlo_dask.rs).
+#[test]
+fn streamed_results_do_not_depend_on_the_buffer() {
+    use sixdof::campaign::results;
+    let toml = "name = \"stream\"\nseed = 11\nruns = 23\ncase = \"2\"\nstop_time_s = 180.0\noutput_interval_s = 60.0\n[initial_state]\nposition_lvlh_m = [{ dist = \"normal\", sigma = 100.0 }, { dist = \"normal\", sigma = 50.0 }, { dist = \"normal\", sigma = 20.0 }]\n";
+    let plan = plan(toml).unwrap();
+    let base = std::env::temp_dir().join(format!("sixdof-mc-stream-{}", std::process::id()));
+    let (small, huge) = (base.join("small"), base.join("huge"));
+    let ex = Executor::new(&plan, data(), &base).unwrap();
+    let s = results::run_streaming(&small, &plan, &ex, 2, None, 4, &|| {}).unwrap();
+    let h = results::run_streaming(&huge, &plan, &ex, 2, None, 1_000_000, &|| {}).unwrap();
+    assert_eq!((s.done, s.failed, s.peak_buffered_runs), (23, 0, 4));
+    assert_eq!((h.done, h.failed, h.peak_buffered_runs), (23, 0, 23));
+    let ts_small = results::read_parquet(&small.join("timeseries.parquet")).unwrap();
+    let ts_huge = results::read_parquet(&huge.join("timeseries.parquet")).unwrap();
+    assert_eq!(ts_small.rows(), 23 * 4);
+    assert_eq!(ts_small, ts_huge);
+    let mem = results::timeseries_table(&plan, &ex.run_all(&plan, 2, None, &|| {}).unwrap());
+    // Bit for bit: compare the f64 bit patterns, not values within a tolerance.
+    for (a, b) in ts_small.columns.iter().zip(&mem.columns) {
+        match (a.f64s(), b.f64s()) {
+            (Some(x), Some(y)) => assert!(x.iter().zip(y).all(|(p, q)| p.to_bits() == q.to_bits())),
+            _ => assert_eq!(a, b),
+        }
+    }
+    assert_eq!(
+        std::fs::read(small.join("timeseries.csv")).unwrap(),
+        std::fs::read(huge.join("timeseries.csv")).unwrap()
+    );
+    let rs = results::reduce(&plan, &small, &ex).unwrap();
+    let rh = results::reduce(&plan, &huge, &ex).unwrap();
+    assert_eq!(format!("{rs:?}"), format!("{rh:?}"));
+    let _ = std::fs::remove_dir_all(&base);
+}
+
+/// `--run-index i`: the replay's directory is complete for its one run (status.json runs = 1,
+/// plan_runs = the plan's total; runs.parquet has its row) and that row equals the campaign's
+/// row for the same index, value for value (bit patterns).
+#[test]
+fn replayed_run_row_equals_the_campaign_row() {
+    use sixdof::campaign::results::{self, Column};
+    let toml = "name = \"replay\"\nseed = 3\nruns = 9\ncase = \"2\"\nstop_time_s = 180.0\noutput_interval_s = 60.0\n[initial_state]\nposition_lvlh_m = [{ dist = \"normal\", sigma = 100.0 }, { dist = \"normal\", sigma = 50.0 }, { dist = \"normal\", sigma = 20.0 }]\n[attitude]\nerror_body_rad = [{ dist = \"normal\", sigma = 0.01 }, { dist = \"normal\", sigma = 0.01 }, { dist = \"normal\", sigma = 0.01 }]\n";
+    let plan = plan(toml).unwrap();
+    let base = std::env::temp_dir().join(format!("sixdof-mc-replay-{}", std::process::id()));
+    let (all, one) = (base.join("all"), base.join("one"));
+    let ex = Executor::new(&plan, data(), &base).unwrap();
+    results::run_streaming(&all, &plan, &ex, 2, None, 4, &|| {}).unwrap();
+    let campaign = results::reduce(&plan, &all, &ex).unwrap();
+    let i = 6u64;
+    results::run_streaming(&one, &plan, &ex, 2, Some(i), 4, &|| {}).unwrap();
+    let mut single = plan.clone();
+    single.rows.retain(|r| r.run_index == i);
+    let replay = results::reduce(&single, &one, &ex).unwrap();
+    let status: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(one.join("status.json")).unwrap()).unwrap();
+    assert_eq!(
+        (
+            status["runs"].as_u64(),
+            status["done"].as_u64(),
+            status["plan_runs"].as_u64()
+        ),
+        (Some(1), Some(1), Some(9))
+    );
+    assert_eq!(replay.rows(), 1);
+    assert_eq!(replay.names, campaign.names);
+    let row = campaign
+        .column("run_index")
+        .and_then(Column::i64s)
+        .unwrap()
+        .iter()
+        .position(|&r| r == i as i64)
+        .unwrap();
+    for (n, (a, b)) in campaign
+        .names
+        .iter()
+        .zip(campaign.columns.iter().zip(&replay.columns))
+    {
+        match (a, b) {
+            (Column::F64(x), Column::F64(y)) => {
+                assert_eq!(x[row].to_bits(), y[0].to_bits(), "{n}")
+            }
+            (Column::I64(x), Column::I64(y)) => assert_eq!(x[row], y[0], "{n}"),
+            (Column::Str(x), Column::Str(y)) => assert_eq!(x[row], y[0], "{n}"),
+            _ => panic!("{n}: column types differ"),
+        }
+    }
+    assert_eq!(
+        results::read_parquet(&one.join("runs.parquet")).unwrap(),
+        replay
+    );
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -91,67 +91,102 @@ fn pq_err(path: &Path) -> impl Fn(parquet::errors::ParquetError) -> String + '_ 
     move |e| format!("{}: {e}", path.display())
 }
 
+/// A Parquet file written one row group at a time (REQUIRED columns, plain encoding,
+/// uncompressed): memory holds one group, never the whole file. Written to `*.parquet.partial`
+/// and renamed on [`ParquetStream::close`], so a crash never leaves a truncated file.
+pub struct ParquetStream {
+    path: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    writer: SerializedFileWriter<std::fs::File>,
+}
+
+impl ParquetStream {
+    /// A file with the columns (names and types) of `like`; `like`'s rows are not written.
+    pub fn create(path: &Path, like: &Table) -> Result<Self, String> {
+        let e = pq_err(path);
+        let fields = like
+            .names
+            .iter()
+            .zip(&like.columns)
+            .map(|(n, c)| {
+                let b = match c {
+                    Column::I64(_) => Type::primitive_type_builder(n, PhysicalType::INT64),
+                    Column::F64(_) => Type::primitive_type_builder(n, PhysicalType::DOUBLE),
+                    Column::Str(_) => Type::primitive_type_builder(n, PhysicalType::BYTE_ARRAY)
+                        .with_converted_type(ConvertedType::UTF8),
+                };
+                b.with_repetition(Repetition::REQUIRED)
+                    .build()
+                    .map(Arc::new)
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(&e)?;
+        let schema = Arc::new(
+            Type::group_type_builder("schema")
+                .with_fields(fields)
+                .build()
+                .map_err(&e)?,
+        );
+        let props = Arc::new(
+            WriterProperties::builder()
+                .set_dictionary_enabled(false)
+                .build(),
+        );
+        let tmp = path.with_extension("parquet.partial");
+        let file = std::fs::File::create(&tmp).map_err(|x| format!("{}: {x}", tmp.display()))?;
+        let writer = SerializedFileWriter::new(file, schema, props).map_err(&e)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp,
+            writer,
+        })
+    }
+
+    /// Appends `t`'s rows as one row group (columns as in [`ParquetStream::create`]).
+    pub fn write_group(&mut self, t: &Table) -> Result<(), String> {
+        let path = self.path.clone();
+        let e = pq_err(&path);
+        let mut rg = self.writer.next_row_group().map_err(&e)?;
+        let mut i = 0;
+        while let Some(mut col) = rg.next_column().map_err(&e)? {
+            match &t.columns[i] {
+                Column::I64(v) => {
+                    col.typed::<Int64Type>()
+                        .write_batch(v, None, None)
+                        .map_err(&e)?;
+                }
+                Column::F64(v) => {
+                    col.typed::<DoubleType>()
+                        .write_batch(v, None, None)
+                        .map_err(&e)?;
+                }
+                Column::Str(v) => {
+                    let b: Vec<ByteArray> = v.iter().map(|s| ByteArray::from(s.as_str())).collect();
+                    col.typed::<ByteArrayType>()
+                        .write_batch(&b, None, None)
+                        .map_err(&e)?;
+                }
+            }
+            col.close().map_err(&e)?;
+            i += 1;
+        }
+        rg.close().map_err(&e)?;
+        Ok(())
+    }
+
+    /// Writes the footer and moves the file into place.
+    pub fn close(self) -> Result<(), String> {
+        let e = pq_err(&self.path);
+        self.writer.close().map_err(&e)?;
+        std::fs::rename(&self.tmp, &self.path).map_err(|x| format!("{}: {x}", self.path.display()))
+    }
+}
+
 /// Writes `t` as Parquet: one row group, REQUIRED columns, plain encoding, uncompressed.
 pub fn write_parquet(path: &Path, t: &Table) -> Result<(), String> {
-    let e = pq_err(path);
-    let fields = t
-        .names
-        .iter()
-        .zip(&t.columns)
-        .map(|(n, c)| {
-            let b = match c {
-                Column::I64(_) => Type::primitive_type_builder(n, PhysicalType::INT64),
-                Column::F64(_) => Type::primitive_type_builder(n, PhysicalType::DOUBLE),
-                Column::Str(_) => Type::primitive_type_builder(n, PhysicalType::BYTE_ARRAY)
-                    .with_converted_type(ConvertedType::UTF8),
-            };
-            b.with_repetition(Repetition::REQUIRED)
-                .build()
-                .map(Arc::new)
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(&e)?;
-    let schema = Arc::new(
-        Type::group_type_builder("schema")
-            .with_fields(fields)
-            .build()
-            .map_err(&e)?,
-    );
-    let props = Arc::new(
-        WriterProperties::builder()
-            .set_dictionary_enabled(false)
-            .build(),
-    );
-    let tmp = path.with_extension("parquet.partial");
-    let file = std::fs::File::create(&tmp).map_err(|x| format!("{}: {x}", tmp.display()))?;
-    let mut w = SerializedFileWriter::new(file, schema, props).map_err(&e)?;
-    let mut rg = w.next_row_group().map_err(&e)?;
-    let mut i = 0;
-    while let Some(mut col) = rg.next_column().map_err(&e)? {
-        match &t.columns[i] {
-            Column::I64(v) => {
-                col.typed::<Int64Type>()
-                    .write_batch(v, None, None)
-                    .map_err(&e)?;
-            }
-            Column::F64(v) => {
-                col.typed::<DoubleType>()
-                    .write_batch(v, None, None)
-                    .map_err(&e)?;
-            }
-            Column::Str(v) => {
-                let b: Vec<ByteArray> = v.iter().map(|s| ByteArray::from(s.as_str())).collect();
-                col.typed::<ByteArrayType>()
-                    .write_batch(&b, None, None)
-                    .map_err(&e)?;
-            }
-        }
-        col.close().map_err(&e)?;
-        i += 1;
-    }
-    rg.close().map_err(&e)?;
-    w.close().map_err(&e)?;
-    std::fs::rename(&tmp, path).map_err(|x| format!("{}: {x}", path.display()))
+    let mut w = ParquetStream::create(path, t)?;
+    w.write_group(t)?;
+    w.close()
 }
 
 /// Reads a Parquet file of flat INT64/DOUBLE/UTF8 columns (REQUIRED or OPTIONAL without nulls).
@@ -239,24 +274,55 @@ pub fn read_parquet(path: &Path) -> Result<Table, String> {
     Ok(t)
 }
 
+/// A CSV file written a table at a time (floats in their shortest round-trip form).
+pub struct CsvStream {
+    path: std::path::PathBuf,
+    writer: csv::Writer<std::fs::File>,
+}
+
+impl CsvStream {
+    /// A file with `like`'s column names as the header.
+    pub fn create(path: &Path, like: &Table) -> Result<Self, String> {
+        let e = |x: csv::Error| format!("{}: {x}", path.display());
+        let mut writer = csv::Writer::from_path(path).map_err(e)?;
+        writer.write_record(&like.names).map_err(e)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            writer,
+        })
+    }
+
+    /// Appends `t`'s rows.
+    pub fn write_rows(&mut self, t: &Table) -> Result<(), String> {
+        let path = self.path.clone();
+        let e = |x: csv::Error| format!("{}: {x}", path.display());
+        for i in 0..t.rows() {
+            let rec: Vec<String> = t
+                .columns
+                .iter()
+                .map(|c| match c {
+                    Column::I64(v) => v[i].to_string(),
+                    Column::F64(v) => format!("{:?}", v[i]),
+                    Column::Str(v) => v[i].clone(),
+                })
+                .collect();
+            self.writer.write_record(&rec).map_err(e)?;
+        }
+        Ok(())
+    }
+
+    pub fn close(mut self) -> Result<(), String> {
+        self.writer
+            .flush()
+            .map_err(|x| format!("{}: {x}", self.path.display()))
+    }
+}
+
 /// Writes `t` as CSV (floats in their shortest round-trip form).
 pub fn write_csv(path: &Path, t: &Table) -> Result<(), String> {
-    let e = |x: csv::Error| format!("{}: {x}", path.display());
-    let mut w = csv::Writer::from_path(path).map_err(e)?;
-    w.write_record(&t.names).map_err(e)?;
-    for i in 0..t.rows() {
-        let rec: Vec<String> = t
-            .columns
-            .iter()
-            .map(|c| match c {
-                Column::I64(v) => v[i].to_string(),
-                Column::F64(v) => format!("{:?}", v[i]),
-                Column::Str(v) => v[i].clone(),
-            })
-            .collect();
-        w.write_record(&rec).map_err(e)?;
-    }
-    w.flush().map_err(|x| format!("{}: {x}", path.display()))
+    let mut w = CsvStream::create(path, t)?;
+    w.write_rows(t)?;
+    w.close()
 }
 
 /// `status.json`.
@@ -267,6 +333,9 @@ pub struct Status {
     pub failed: Vec<FailedRun>,
     pub retried: Vec<RetriedRun>,
     pub executor: String,
+    /// A `--run-index` replay: the plan's run count (`runs` is 1, this replay's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan_runs: Option<u64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -340,6 +409,7 @@ pub fn write_raw(
         failed,
         retried: Vec::new(),
         executor: executor.into(),
+        plan_runs: None,
     };
     let p = dir.join("status.json");
     std::fs::write(
@@ -347,6 +417,130 @@ pub fn write_raw(
         serde_json::to_string_pretty(&st).expect("status serialises"),
     )
     .map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// What [`run_streaming`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StreamSummary {
+    pub done: u64,
+    pub failed: u64,
+    /// The most finished runs' time series held in memory at once (≤ the buffer).
+    pub peak_buffered_runs: usize,
+}
+
+/// The default bound on runs held in memory by [`run_streaming`]: enough to keep every worker
+/// busy between two writes, small against memory (64 runs × 3 601 samples × 15 columns × 8 B
+/// ≈ 28 MB, twice that while a batch is transposed into columns).
+pub fn default_buffer_runs(threads: usize) -> usize {
+    (threads.max(1) * 16).max(64)
+}
+
+/// Executes the plan's rows (or only `only`) on `threads` workers and streams the results to
+/// `dir`: the rows go in batches of `buffer_runs` runs, in plan order; each batch runs in
+/// parallel on the rayon pool, then is written as one Parquet row group (and appended to the CSV
+/// when the campaign is small), then dropped. So memory holds at most `buffer_runs` runs' time
+/// series (plus their column copy), whatever the run count, and the files are the same values
+/// whatever the buffer (one row group per batch; the contract compares values, not bytes).
+/// Also writes `status.json` (a replay records `runs = 1` and the plan's total as
+/// `plan_runs`).
+pub fn run_streaming(
+    dir: &Path,
+    plan: &Plan,
+    executor: &Executor,
+    threads: usize,
+    only: Option<u64>,
+    buffer_runs: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<StreamSummary, String> {
+    use rayon::prelude::*;
+    let rows: Vec<_> = plan
+        .rows
+        .iter()
+        .filter(|r| only.is_none_or(|i| r.run_index == i))
+        .collect();
+    if let Some(i) = only {
+        if rows.is_empty() {
+            return Err(format!(
+                "--run-index {i}: the plan has runs 0..{}",
+                plan.rows.len()
+            ));
+        }
+    }
+    let buffer_runs = buffer_runs.max(1);
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| format!("cannot start {threads} worker threads: {e}"))?;
+    let header = timeseries_table(plan, &[]);
+    let mut pq = ParquetStream::create(&dir.join("timeseries.parquet"), &header)?;
+    let csv_path = dir.join("timeseries.csv");
+    // The contract's rule: a CSV copy when runs × samples ≤ 200 000 (decided before the runs,
+    // from the plan, so the CSV can be streamed too).
+    let mut csv = if rows.len() * plan.samples_per_run() <= CSV_MAX_ROWS {
+        Some(CsvStream::create(&csv_path, &header)?)
+    } else {
+        if csv_path.exists() {
+            // A stale copy of another campaign must not sit beside this one's Parquet file.
+            std::fs::remove_file(&csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+        }
+        None
+    };
+    let mut failed = Vec::new();
+    let mut done = 0u64;
+    let mut peak = 0usize;
+    for batch in rows.chunks(buffer_runs) {
+        let outcomes: Vec<RunOutcome> = pool.install(|| {
+            batch
+                .par_iter()
+                .map(|r| {
+                    let o = executor.run(r.run_index, &r.values);
+                    progress();
+                    o
+                })
+                .collect()
+        });
+        peak = peak.max(outcomes.len());
+        let t = timeseries_table(plan, &outcomes);
+        if t.rows() > 0 {
+            pq.write_group(&t)?;
+        }
+        if let Some(c) = csv.as_mut() {
+            c.write_rows(&t)?;
+        }
+        for o in outcomes {
+            match o {
+                RunOutcome::Done(_) => done += 1,
+                RunOutcome::Failed { run_index, error } => {
+                    failed.push(FailedRun { run_index, error })
+                }
+            }
+        }
+    }
+    pq.close()?;
+    if let Some(c) = csv {
+        c.close()?;
+    }
+    let n_failed = failed.len() as u64;
+    let st = Status {
+        runs: rows.len() as u64,
+        done,
+        failed,
+        retried: Vec::new(),
+        executor: "rust-rayon".into(),
+        plan_runs: only.map(|_| plan.campaign.runs),
+    };
+    let p = dir.join("status.json");
+    std::fs::write(
+        &p,
+        serde_json::to_string_pretty(&st).expect("status serialises"),
+    )
+    .map_err(|e| format!("{}: {e}", p.display()))?;
+    Ok(StreamSummary {
+        done,
+        failed: n_failed,
+        peak_buffered_runs: peak,
+    })
 }
 
 /// The runs of a time-series table, by run index (rows ordered by time).
