@@ -191,6 +191,33 @@ pub fn write_parquet(path: &Path, t: &Table) -> Result<(), String> {
 
 /// Reads a Parquet file of flat INT64/DOUBLE/UTF8 columns (REQUIRED or OPTIONAL without nulls).
 pub fn read_parquet(path: &Path) -> Result<Table, String> {
+    let mut all: Option<Table> = None;
+    let schema = read_parquet_groups(path, &mut |g: Table| {
+        match all.as_mut() {
+            None => all = Some(g),
+            Some(t) => {
+                for (a, b) in t.columns.iter_mut().zip(g.columns) {
+                    match (a, b) {
+                        (Column::I64(x), Column::I64(y)) => x.extend(y),
+                        (Column::F64(x), Column::F64(y)) => x.extend(y),
+                        (Column::Str(x), Column::Str(y)) => x.extend(y),
+                        _ => unreachable!("every group has the file's schema"),
+                    }
+                }
+            }
+        }
+        Ok(())
+    })?;
+    Ok(all.unwrap_or(schema))
+}
+
+/// Reads a Parquet file one row group at a time, handing each to `f` as a table (the first
+/// call gets an empty table with the file's columns, so a file without rows still has its
+/// schema): memory holds one row group.
+pub fn read_parquet_groups(
+    path: &Path,
+    f: &mut dyn FnMut(Table) -> Result<(), String>,
+) -> Result<Table, String> {
     let e = pq_err(path);
     let file = std::fs::File::open(path).map_err(|x| format!("{}: {x}", path.display()))?;
     let reader = SerializedFileReader::new(file).map_err(&e)?;
@@ -212,7 +239,10 @@ pub fn read_parquet(path: &Path) -> Result<Table, String> {
             }
         });
     }
+    let empty = t.clone();
+    f(empty.clone())?;
     for g in 0..md.num_row_groups() {
+        let mut t = empty.clone();
         let rg = reader.get_row_group(g).map_err(&e)?;
         let n = rg.metadata().num_rows() as usize;
         for (ci, col) in t.columns.iter_mut().enumerate() {
@@ -270,8 +300,10 @@ pub fn read_parquet(path: &Path) -> Result<Table, String> {
                 _ => unreachable!("reader type follows the physical type"),
             }
         }
+        f(t)?;
     }
-    Ok(t)
+    // The caller keeps what it needs from the groups; this is the schema.
+    Ok(empty)
 }
 
 /// A CSV file written a table at a time (floats in their shortest round-trip form).
@@ -666,12 +698,51 @@ pub fn figures_of_merit(outputs: &[String], run: &RunSeries, nominal: &RunSeries
 /// its index, status, plan parameters, final outputs and figures of merit (NaN for a failed run).
 /// The nominal run (no parameter set) is run in-process through `executor`.
 pub fn reduce(plan: &Plan, dir: &Path, executor: &Executor) -> Result<Table, String> {
-    let ts = read_parquet(&dir.join("timeseries.parquet"))?;
-    let series = series_by_run(plan, &ts)?;
     let nominal = executor
         .nominal()
         .map_err(|e| format!("the nominal run (no dispersion) failed: {e}"))?;
     let outputs = &plan.campaign.outputs;
+    // Stream the time series: one row group and one run in memory at a time (rows are ordered
+    // by run_index then time, per the contract); keep per run only its sample count, final
+    // outputs and figures of merit.
+    let m = outputs.len();
+    let mut series: BTreeMap<u64, (usize, Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    let mut current: Option<RunSeries> = None;
+    let finish = |s: RunSeries,
+                  series: &mut BTreeMap<u64, (usize, Vec<f64>, Vec<f64>)>|
+     -> Result<(), String> {
+        if series.contains_key(&s.run_index) {
+            return Err(format!(
+                "timeseries: the rows of run {} are not contiguous (rows must be ordered by run_index then time)",
+                s.run_index
+            ));
+        }
+        let last = s.times_s.len() - 1;
+        let fin = s.values[last * m..(last + 1) * m].to_vec();
+        let fom = figures_of_merit(outputs, &s, &nominal);
+        series.insert(s.run_index, (s.times_s.len(), fin, fom));
+        Ok(())
+    };
+    read_parquet_groups(&dir.join("timeseries.parquet"), &mut |g: Table| {
+        for (r, s) in series_by_run(plan, &g)? {
+            match current.take() {
+                Some(mut c) if c.run_index == r => {
+                    c.times_s.extend(s.times_s);
+                    c.values.extend(s.values);
+                    current = Some(c);
+                }
+                Some(c) => {
+                    finish(c, &mut series)?;
+                    current = Some(s);
+                }
+                None => current = Some(s),
+            }
+        }
+        Ok(())
+    })?;
+    if let Some(c) = current.take() {
+        finish(c, &mut series)?;
+    }
     let foms = fom_names(outputs);
     let n_samples = plan.samples_per_run();
     let mut t = Table::default();
@@ -686,22 +757,19 @@ pub fn reduce(plan: &Plan, dir: &Path, executor: &Executor) -> Result<Table, Str
             c.push(*x);
         }
         match series.get(&row.run_index) {
-            Some(s) if s.times_s.len() == n_samples => {
+            Some((n, fin, f)) if *n == n_samples => {
                 status.push("ok".to_string());
-                let m = outputs.len();
-                let last = s.times_s.len() - 1;
-                for (j, c) in finals.iter_mut().enumerate() {
-                    c.push(s.values[last * m + j]);
+                for (c, x) in finals.iter_mut().zip(fin) {
+                    c.push(*x);
                 }
-                for (c, x) in fom.iter_mut().zip(figures_of_merit(outputs, s, &nominal)) {
-                    c.push(x);
+                for (c, x) in fom.iter_mut().zip(f) {
+                    c.push(*x);
                 }
             }
-            Some(s) => {
+            Some((n, _, _)) => {
                 return Err(format!(
-                    "timeseries: run {} has {} samples, the plan {n_samples}",
-                    row.run_index,
-                    s.times_s.len()
+                    "timeseries: run {} has {n} samples, the plan {n_samples}",
+                    row.run_index
                 ))
             }
             None => {
