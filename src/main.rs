@@ -52,6 +52,20 @@ enum Command {
     /// bench (see docs/montecarlo.md).
     #[command(subcommand)]
     Montecarlo(McCommand),
+    /// Cost of one spherical-harmonics evaluation against the degree (CPU time per call; square
+    /// fields of the given file, with and without the gradient tensor).
+    Bench {
+        /// Gravity field file in the data directory.
+        #[arg(long, default_value = "earth_GGM05C.gfc")]
+        field: String,
+        /// Degrees, comma-separated.
+        #[arg(long, default_value = "2,4,8,16,36,70,120,360", value_delimiter = ',')]
+        degrees: Vec<usize>,
+        /// Evaluations per degree and kind: the largest degree's count, scaled up by the
+        /// ratio of terms for the smaller ones (capped at 2 000 000).
+        #[arg(long, default_value_t = 200)]
+        iterations: u64,
+    },
 }
 
 #[derive(Subcommand)]
@@ -76,6 +90,10 @@ enum McCommand {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Finished runs held in memory before they are written (the memory bound; default
+        /// max(64, 16 × threads)).
+        #[arg(long)]
+        buffer_runs: Option<usize>,
     },
     /// Compute runs.parquet/runs.csv (final values, figures of merit) from a plan and the
     /// time series of either executor in DIR.
@@ -775,6 +793,7 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
             threads,
             run_index,
             quiet,
+            buffer_runs,
         } => {
             let p = read_plan(&plan)?;
             let ex = Executor::new(&p, data.clone(), &out_dir).map_err(anyhow::Error::msg)?;
@@ -793,27 +812,32 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
             );
             let threads = threads_or_all(threads);
             let start = std::time::Instant::now();
-            let outcomes = ex
-                .run_all(&p, threads, run_index, &|| pb.inc(1))
+            let buffer = buffer_runs.unwrap_or_else(|| results::default_buffer_runs(threads));
+            let sum =
+                results::run_streaming(&out_dir, &p, &ex, threads, run_index, buffer, &|| {
+                    pb.inc(1)
+                })
                 .map_err(anyhow::Error::msg)?;
             pb.finish_and_clear();
             let secs = start.elapsed().as_secs_f64();
-            results::write_raw(&out_dir, &p, &outcomes, "rust-rayon")
-                .map_err(anyhow::Error::msg)?;
-            let failed = outcomes
-                .iter()
-                .filter(|o| matches!(o, sixdof::campaign::executor::RunOutcome::Failed { .. }))
-                .count();
+            let runs = sum.done + sum.failed;
+            let failed = sum.failed;
             println!(
-                "{} run(s) in {secs:.1} s on {threads} thread(s) ({:.2} runs/s), {failed} failed: {}",
-                outcomes.len(),
-                outcomes.len() as f64 / secs,
+                "{runs} run(s) in {secs:.1} s on {threads} thread(s) ({:.2} runs/s), {failed} failed: {}",
+                runs as f64 / secs,
                 out_dir.display()
             );
-            if run_index.is_none() {
-                results::reduce(&p, &out_dir, &ex).map_err(anyhow::Error::msg)?;
-                println!("per-run table: {}", out_dir.join("runs.parquet").display());
-            }
+            // A replay's directory is complete for its one run: reduce over that row alone.
+            let reduced_plan = match run_index {
+                Some(i) => {
+                    let mut one = p.clone();
+                    one.rows.retain(|r| r.run_index == i);
+                    one
+                }
+                None => p.clone(),
+            };
+            results::reduce(&reduced_plan, &out_dir, &ex).map_err(anyhow::Error::msg)?;
+            println!("per-run table: {}", out_dir.join("runs.parquet").display());
             if failed > 0 {
                 bail!(
                     "{failed} run(s) failed (see {})",

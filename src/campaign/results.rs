@@ -91,71 +91,133 @@ fn pq_err(path: &Path) -> impl Fn(parquet::errors::ParquetError) -> String + '_ 
     move |e| format!("{}: {e}", path.display())
 }
 
+/// A Parquet file written one row group at a time (REQUIRED columns, plain encoding,
+/// uncompressed): memory holds one group, never the whole file. Written to `*.parquet.partial`
+/// and renamed on [`ParquetStream::close`], so a crash never leaves a truncated file.
+pub struct ParquetStream {
+    path: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    writer: SerializedFileWriter<std::fs::File>,
+}
+
+impl ParquetStream {
+    /// A file with the columns (names and types) of `like`; `like`'s rows are not written.
+    pub fn create(path: &Path, like: &Table) -> Result<Self, String> {
+        let e = pq_err(path);
+        let fields = like
+            .names
+            .iter()
+            .zip(&like.columns)
+            .map(|(n, c)| {
+                let b = match c {
+                    Column::I64(_) => Type::primitive_type_builder(n, PhysicalType::INT64),
+                    Column::F64(_) => Type::primitive_type_builder(n, PhysicalType::DOUBLE),
+                    Column::Str(_) => Type::primitive_type_builder(n, PhysicalType::BYTE_ARRAY)
+                        .with_converted_type(ConvertedType::UTF8),
+                };
+                b.with_repetition(Repetition::REQUIRED)
+                    .build()
+                    .map(Arc::new)
+            })
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(&e)?;
+        let schema = Arc::new(
+            Type::group_type_builder("schema")
+                .with_fields(fields)
+                .build()
+                .map_err(&e)?,
+        );
+        let props = Arc::new(
+            WriterProperties::builder()
+                .set_dictionary_enabled(false)
+                .build(),
+        );
+        let tmp = path.with_extension("parquet.partial");
+        let file = std::fs::File::create(&tmp).map_err(|x| format!("{}: {x}", tmp.display()))?;
+        let writer = SerializedFileWriter::new(file, schema, props).map_err(&e)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            tmp,
+            writer,
+        })
+    }
+
+    /// Appends `t`'s rows as one row group (columns as in [`ParquetStream::create`]).
+    pub fn write_group(&mut self, t: &Table) -> Result<(), String> {
+        let path = self.path.clone();
+        let e = pq_err(&path);
+        let mut rg = self.writer.next_row_group().map_err(&e)?;
+        let mut i = 0;
+        while let Some(mut col) = rg.next_column().map_err(&e)? {
+            match &t.columns[i] {
+                Column::I64(v) => {
+                    col.typed::<Int64Type>()
+                        .write_batch(v, None, None)
+                        .map_err(&e)?;
+                }
+                Column::F64(v) => {
+                    col.typed::<DoubleType>()
+                        .write_batch(v, None, None)
+                        .map_err(&e)?;
+                }
+                Column::Str(v) => {
+                    let b: Vec<ByteArray> = v.iter().map(|s| ByteArray::from(s.as_str())).collect();
+                    col.typed::<ByteArrayType>()
+                        .write_batch(&b, None, None)
+                        .map_err(&e)?;
+                }
+            }
+            col.close().map_err(&e)?;
+            i += 1;
+        }
+        rg.close().map_err(&e)?;
+        Ok(())
+    }
+
+    /// Writes the footer and moves the file into place.
+    pub fn close(self) -> Result<(), String> {
+        let e = pq_err(&self.path);
+        self.writer.close().map_err(&e)?;
+        std::fs::rename(&self.tmp, &self.path).map_err(|x| format!("{}: {x}", self.path.display()))
+    }
+}
+
 /// Writes `t` as Parquet: one row group, REQUIRED columns, plain encoding, uncompressed.
 pub fn write_parquet(path: &Path, t: &Table) -> Result<(), String> {
-    let e = pq_err(path);
-    let fields = t
-        .names
-        .iter()
-        .zip(&t.columns)
-        .map(|(n, c)| {
-            let b = match c {
-                Column::I64(_) => Type::primitive_type_builder(n, PhysicalType::INT64),
-                Column::F64(_) => Type::primitive_type_builder(n, PhysicalType::DOUBLE),
-                Column::Str(_) => Type::primitive_type_builder(n, PhysicalType::BYTE_ARRAY)
-                    .with_converted_type(ConvertedType::UTF8),
-            };
-            b.with_repetition(Repetition::REQUIRED)
-                .build()
-                .map(Arc::new)
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(&e)?;
-    let schema = Arc::new(
-        Type::group_type_builder("schema")
-            .with_fields(fields)
-            .build()
-            .map_err(&e)?,
-    );
-    let props = Arc::new(
-        WriterProperties::builder()
-            .set_dictionary_enabled(false)
-            .build(),
-    );
-    let tmp = path.with_extension("parquet.partial");
-    let file = std::fs::File::create(&tmp).map_err(|x| format!("{}: {x}", tmp.display()))?;
-    let mut w = SerializedFileWriter::new(file, schema, props).map_err(&e)?;
-    let mut rg = w.next_row_group().map_err(&e)?;
-    let mut i = 0;
-    while let Some(mut col) = rg.next_column().map_err(&e)? {
-        match &t.columns[i] {
-            Column::I64(v) => {
-                col.typed::<Int64Type>()
-                    .write_batch(v, None, None)
-                    .map_err(&e)?;
-            }
-            Column::F64(v) => {
-                col.typed::<DoubleType>()
-                    .write_batch(v, None, None)
-                    .map_err(&e)?;
-            }
-            Column::Str(v) => {
-                let b: Vec<ByteArray> = v.iter().map(|s| ByteArray::from(s.as_str())).collect();
-                col.typed::<ByteArrayType>()
-                    .write_batch(&b, None, None)
-                    .map_err(&e)?;
-            }
-        }
-        col.close().map_err(&e)?;
-        i += 1;
-    }
-    rg.close().map_err(&e)?;
-    w.close().map_err(&e)?;
-    std::fs::rename(&tmp, path).map_err(|x| format!("{}: {x}", path.display()))
+    let mut w = ParquetStream::create(path, t)?;
+    w.write_group(t)?;
+    w.close()
 }
 
 /// Reads a Parquet file of flat INT64/DOUBLE/UTF8 columns (REQUIRED or OPTIONAL without nulls).
 pub fn read_parquet(path: &Path) -> Result<Table, String> {
+    let mut all: Option<Table> = None;
+    let schema = read_parquet_groups(path, &mut |g: Table| {
+        match all.as_mut() {
+            None => all = Some(g),
+            Some(t) => {
+                for (a, b) in t.columns.iter_mut().zip(g.columns) {
+                    match (a, b) {
+                        (Column::I64(x), Column::I64(y)) => x.extend(y),
+                        (Column::F64(x), Column::F64(y)) => x.extend(y),
+                        (Column::Str(x), Column::Str(y)) => x.extend(y),
+                        _ => unreachable!("every group has the file's schema"),
+                    }
+                }
+            }
+        }
+        Ok(())
+    })?;
+    Ok(all.unwrap_or(schema))
+}
+
+/// Reads a Parquet file one row group at a time, handing each to `f` as a table (the first
+/// call gets an empty table with the file's columns, so a file without rows still has its
+/// schema): memory holds one row group.
+pub fn read_parquet_groups(
+    path: &Path,
+    f: &mut dyn FnMut(Table) -> Result<(), String>,
+) -> Result<Table, String> {
     let e = pq_err(path);
     let file = std::fs::File::open(path).map_err(|x| format!("{}: {x}", path.display()))?;
     let reader = SerializedFileReader::new(file).map_err(&e)?;
@@ -177,7 +239,10 @@ pub fn read_parquet(path: &Path) -> Result<Table, String> {
             }
         });
     }
+    let empty = t.clone();
+    f(empty.clone())?;
     for g in 0..md.num_row_groups() {
+        let mut t = empty.clone();
         let rg = reader.get_row_group(g).map_err(&e)?;
         let n = rg.metadata().num_rows() as usize;
         for (ci, col) in t.columns.iter_mut().enumerate() {
@@ -235,28 +300,61 @@ pub fn read_parquet(path: &Path) -> Result<Table, String> {
                 _ => unreachable!("reader type follows the physical type"),
             }
         }
+        f(t)?;
     }
-    Ok(t)
+    // The caller keeps what it needs from the groups; this is the schema.
+    Ok(empty)
+}
+
+/// A CSV file written a table at a time (floats in their shortest round-trip form).
+pub struct CsvStream {
+    path: std::path::PathBuf,
+    writer: csv::Writer<std::fs::File>,
+}
+
+impl CsvStream {
+    /// A file with `like`'s column names as the header.
+    pub fn create(path: &Path, like: &Table) -> Result<Self, String> {
+        let e = |x: csv::Error| format!("{}: {x}", path.display());
+        let mut writer = csv::Writer::from_path(path).map_err(e)?;
+        writer.write_record(&like.names).map_err(e)?;
+        Ok(Self {
+            path: path.to_path_buf(),
+            writer,
+        })
+    }
+
+    /// Appends `t`'s rows.
+    pub fn write_rows(&mut self, t: &Table) -> Result<(), String> {
+        let path = self.path.clone();
+        let e = |x: csv::Error| format!("{}: {x}", path.display());
+        for i in 0..t.rows() {
+            let rec: Vec<String> = t
+                .columns
+                .iter()
+                .map(|c| match c {
+                    Column::I64(v) => v[i].to_string(),
+                    Column::F64(v) => format!("{:?}", v[i]),
+                    Column::Str(v) => v[i].clone(),
+                })
+                .collect();
+            self.writer.write_record(&rec).map_err(e)?;
+        }
+        Ok(())
+    }
+
+    pub fn close(mut self) -> Result<(), String> {
+        self.writer
+            .flush()
+            .map_err(|x| format!("{}: {x}", self.path.display()))
+    }
 }
 
 /// Writes `t` as CSV (floats in their shortest round-trip form).
 pub fn write_csv(path: &Path, t: &Table) -> Result<(), String> {
-    let e = |x: csv::Error| format!("{}: {x}", path.display());
-    let mut w = csv::Writer::from_path(path).map_err(e)?;
-    w.write_record(&t.names).map_err(e)?;
-    for i in 0..t.rows() {
-        let rec: Vec<String> = t
-            .columns
-            .iter()
-            .map(|c| match c {
-                Column::I64(v) => v[i].to_string(),
-                Column::F64(v) => format!("{:?}", v[i]),
-                Column::Str(v) => v[i].clone(),
-            })
-            .collect();
-        w.write_record(&rec).map_err(e)?;
-    }
-    w.flush().map_err(|x| format!("{}: {x}", path.display()))
+    let mut w = CsvStream::create(path, t)?;
+    w.write_rows(t)?;
+    w.close()
 }
 
 /// `status.json`.
@@ -267,6 +365,9 @@ pub struct Status {
     pub failed: Vec<FailedRun>,
     pub retried: Vec<RetriedRun>,
     pub executor: String,
+    /// A `--run-index` replay: the plan's run count (`runs` is 1, this replay's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan_runs: Option<u64>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -340,6 +441,7 @@ pub fn write_raw(
         failed,
         retried: Vec::new(),
         executor: executor.into(),
+        plan_runs: None,
     };
     let p = dir.join("status.json");
     std::fs::write(
@@ -347,6 +449,130 @@ pub fn write_raw(
         serde_json::to_string_pretty(&st).expect("status serialises"),
     )
     .map_err(|e| format!("{}: {e}", p.display()))
+}
+
+/// What [`run_streaming`] did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StreamSummary {
+    pub done: u64,
+    pub failed: u64,
+    /// The most finished runs' time series held in memory at once (≤ the buffer).
+    pub peak_buffered_runs: usize,
+}
+
+/// The default bound on runs held in memory by [`run_streaming`]: enough to keep every worker
+/// busy between two writes, small against memory (64 runs × 3 601 samples × 15 columns × 8 B
+/// ≈ 28 MB, twice that while a batch is transposed into columns).
+pub fn default_buffer_runs(threads: usize) -> usize {
+    (threads.max(1) * 16).max(64)
+}
+
+/// Executes the plan's rows (or only `only`) on `threads` workers and streams the results to
+/// `dir`: the rows go in batches of `buffer_runs` runs, in plan order; each batch runs in
+/// parallel on the rayon pool, then is written as one Parquet row group (and appended to the CSV
+/// when the campaign is small), then dropped. So memory holds at most `buffer_runs` runs' time
+/// series (plus their column copy), whatever the run count, and the files are the same values
+/// whatever the buffer (one row group per batch; the contract compares values, not bytes).
+/// Also writes `status.json` (a replay records `runs = 1` and the plan's total as
+/// `plan_runs`).
+pub fn run_streaming(
+    dir: &Path,
+    plan: &Plan,
+    executor: &Executor,
+    threads: usize,
+    only: Option<u64>,
+    buffer_runs: usize,
+    progress: &(dyn Fn() + Sync),
+) -> Result<StreamSummary, String> {
+    use rayon::prelude::*;
+    let rows: Vec<_> = plan
+        .rows
+        .iter()
+        .filter(|r| only.is_none_or(|i| r.run_index == i))
+        .collect();
+    if let Some(i) = only {
+        if rows.is_empty() {
+            return Err(format!(
+                "--run-index {i}: the plan has runs 0..{}",
+                plan.rows.len()
+            ));
+        }
+    }
+    let buffer_runs = buffer_runs.max(1);
+    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads.max(1))
+        .build()
+        .map_err(|e| format!("cannot start {threads} worker threads: {e}"))?;
+    let header = timeseries_table(plan, &[]);
+    let mut pq = ParquetStream::create(&dir.join("timeseries.parquet"), &header)?;
+    let csv_path = dir.join("timeseries.csv");
+    // The contract's rule: a CSV copy when runs × samples ≤ 200 000 (decided before the runs,
+    // from the plan, so the CSV can be streamed too).
+    let mut csv = if rows.len() * plan.samples_per_run() <= CSV_MAX_ROWS {
+        Some(CsvStream::create(&csv_path, &header)?)
+    } else {
+        if csv_path.exists() {
+            // A stale copy of another campaign must not sit beside this one's Parquet file.
+            std::fs::remove_file(&csv_path).map_err(|e| format!("{}: {e}", csv_path.display()))?;
+        }
+        None
+    };
+    let mut failed = Vec::new();
+    let mut done = 0u64;
+    let mut peak = 0usize;
+    for batch in rows.chunks(buffer_runs) {
+        let outcomes: Vec<RunOutcome> = pool.install(|| {
+            batch
+                .par_iter()
+                .map(|r| {
+                    let o = executor.run(r.run_index, &r.values);
+                    progress();
+                    o
+                })
+                .collect()
+        });
+        peak = peak.max(outcomes.len());
+        let t = timeseries_table(plan, &outcomes);
+        if t.rows() > 0 {
+            pq.write_group(&t)?;
+        }
+        if let Some(c) = csv.as_mut() {
+            c.write_rows(&t)?;
+        }
+        for o in outcomes {
+            match o {
+                RunOutcome::Done(_) => done += 1,
+                RunOutcome::Failed { run_index, error } => {
+                    failed.push(FailedRun { run_index, error })
+                }
+            }
+        }
+    }
+    pq.close()?;
+    if let Some(c) = csv {
+        c.close()?;
+    }
+    let n_failed = failed.len() as u64;
+    let st = Status {
+        runs: rows.len() as u64,
+        done,
+        failed,
+        retried: Vec::new(),
+        executor: "rust-rayon".into(),
+        plan_runs: only.map(|_| plan.campaign.runs),
+    };
+    let p = dir.join("status.json");
+    std::fs::write(
+        &p,
+        serde_json::to_string_pretty(&st).expect("status serialises"),
+    )
+    .map_err(|e| format!("{}: {e}", p.display()))?;
+    Ok(StreamSummary {
+        done,
+        failed: n_failed,
+        peak_buffered_runs: peak,
+    })
 }
 
 /// The runs of a time-series table, by run index (rows ordered by time).
@@ -472,12 +698,51 @@ pub fn figures_of_merit(outputs: &[String], run: &RunSeries, nominal: &RunSeries
 /// its index, status, plan parameters, final outputs and figures of merit (NaN for a failed run).
 /// The nominal run (no parameter set) is run in-process through `executor`.
 pub fn reduce(plan: &Plan, dir: &Path, executor: &Executor) -> Result<Table, String> {
-    let ts = read_parquet(&dir.join("timeseries.parquet"))?;
-    let series = series_by_run(plan, &ts)?;
     let nominal = executor
         .nominal()
         .map_err(|e| format!("the nominal run (no dispersion) failed: {e}"))?;
     let outputs = &plan.campaign.outputs;
+    // Stream the time series: one row group and one run in memory at a time (rows are ordered
+    // by run_index then time, per the contract); keep per run only its sample count, final
+    // outputs and figures of merit.
+    let m = outputs.len();
+    let mut series: BTreeMap<u64, (usize, Vec<f64>, Vec<f64>)> = BTreeMap::new();
+    let mut current: Option<RunSeries> = None;
+    let finish = |s: RunSeries,
+                  series: &mut BTreeMap<u64, (usize, Vec<f64>, Vec<f64>)>|
+     -> Result<(), String> {
+        if series.contains_key(&s.run_index) {
+            return Err(format!(
+                "timeseries: the rows of run {} are not contiguous (rows must be ordered by run_index then time)",
+                s.run_index
+            ));
+        }
+        let last = s.times_s.len() - 1;
+        let fin = s.values[last * m..(last + 1) * m].to_vec();
+        let fom = figures_of_merit(outputs, &s, &nominal);
+        series.insert(s.run_index, (s.times_s.len(), fin, fom));
+        Ok(())
+    };
+    read_parquet_groups(&dir.join("timeseries.parquet"), &mut |g: Table| {
+        for (r, s) in series_by_run(plan, &g)? {
+            match current.take() {
+                Some(mut c) if c.run_index == r => {
+                    c.times_s.extend(s.times_s);
+                    c.values.extend(s.values);
+                    current = Some(c);
+                }
+                Some(c) => {
+                    finish(c, &mut series)?;
+                    current = Some(s);
+                }
+                None => current = Some(s),
+            }
+        }
+        Ok(())
+    })?;
+    if let Some(c) = current.take() {
+        finish(c, &mut series)?;
+    }
     let foms = fom_names(outputs);
     let n_samples = plan.samples_per_run();
     let mut t = Table::default();
@@ -492,22 +757,19 @@ pub fn reduce(plan: &Plan, dir: &Path, executor: &Executor) -> Result<Table, Str
             c.push(*x);
         }
         match series.get(&row.run_index) {
-            Some(s) if s.times_s.len() == n_samples => {
+            Some((n, fin, f)) if *n == n_samples => {
                 status.push("ok".to_string());
-                let m = outputs.len();
-                let last = s.times_s.len() - 1;
-                for (j, c) in finals.iter_mut().enumerate() {
-                    c.push(s.values[last * m + j]);
+                for (c, x) in finals.iter_mut().zip(fin) {
+                    c.push(*x);
                 }
-                for (c, x) in fom.iter_mut().zip(figures_of_merit(outputs, s, &nominal)) {
-                    c.push(x);
+                for (c, x) in fom.iter_mut().zip(f) {
+                    c.push(*x);
                 }
             }
-            Some(s) => {
+            Some((n, _, _)) => {
                 return Err(format!(
-                    "timeseries: run {} has {} samples, the plan {n_samples}",
-                    row.run_index,
-                    s.times_s.len()
+                    "timeseries: run {} has {n} samples, the plan {n_samples}",
+                    row.run_index
                 ))
             }
             None => {
