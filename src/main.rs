@@ -52,20 +52,6 @@ enum Command {
     /// bench (see docs/montecarlo.md).
     #[command(subcommand)]
     Montecarlo(McCommand),
-    /// Cost of one spherical-harmonics evaluation against the degree (CPU time per call; square
-    /// fields of the given file, with and without the gradient tensor).
-    Bench {
-        /// Gravity field file in the data directory.
-        #[arg(long, default_value = "earth_GGM05C.gfc")]
-        field: String,
-        /// Degrees, comma-separated.
-        #[arg(long, default_value = "2,4,8,16,36,70,120,360", value_delimiter = ',')]
-        degrees: Vec<usize>,
-        /// Evaluations per degree and kind: the largest degree's count, scaled up by the
-        /// ratio of terms for the smaller ones (capped at 2 000 000).
-        #[arg(long, default_value_t = 200)]
-        iterations: u64,
-    },
 }
 
 #[derive(Subcommand)]
