@@ -283,6 +283,25 @@ impl Plan {
         Ok(p)
     }
 
+    /// The rows to execute: every row, or with `only = Some(i)` run i alone (`--run-index i`;
+    /// an error naming the plan's range when it has no such run).
+    pub fn select_rows(&self, only: Option<u64>) -> Result<Vec<&Row>, String> {
+        let rows: Vec<_> = self
+            .rows
+            .iter()
+            .filter(|r| only.is_none_or(|i| r.run_index == i))
+            .collect();
+        if let Some(i) = only {
+            if rows.is_empty() {
+                return Err(format!(
+                    "--run-index {i}: the plan has runs 0..{}",
+                    self.rows.len()
+                ));
+            }
+        }
+        Ok(rows)
+    }
+
     /// Number of samples per run (t = 0 and every output interval up to the stop time).
     pub fn samples_per_run(&self) -> usize {
         samples(self.campaign.stop_time_s, self.campaign.output_interval_s)

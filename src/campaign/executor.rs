@@ -167,19 +167,7 @@ impl Executor {
         only: Option<u64>,
         progress: &(dyn Fn() + Sync),
     ) -> Result<Vec<RunOutcome>, String> {
-        let rows: Vec<_> = plan
-            .rows
-            .iter()
-            .filter(|r| only.is_none_or(|i| r.run_index == i))
-            .collect();
-        if let Some(i) = only {
-            if rows.is_empty() {
-                return Err(format!(
-                    "--run-index {i}: the plan has runs 0..{}",
-                    plan.rows.len()
-                ));
-            }
-        }
+        let rows = plan.select_rows(only)?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads.max(1))
             .build()

@@ -485,19 +485,7 @@ pub fn run_streaming(
     progress: &(dyn Fn() + Sync),
 ) -> Result<StreamSummary, String> {
     use rayon::prelude::*;
-    let rows: Vec<_> = plan
-        .rows
-        .iter()
-        .filter(|r| only.is_none_or(|i| r.run_index == i))
-        .collect();
-    if let Some(i) = only {
-        if rows.is_empty() {
-            return Err(format!(
-                "--run-index {i}: the plan has runs 0..{}",
-                plan.rows.len()
-            ));
-        }
-    }
+    let rows = plan.select_rows(only)?;
     let buffer_runs = buffer_runs.max(1);
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let pool = rayon::ThreadPoolBuilder::new()

@@ -53,30 +53,13 @@ pub fn gamma_p(a: f64, x: f64) -> f64 {
         }
         sum * lead.exp()
     } else {
-        // Continued fraction of Q (modified Lentz).
-        let tiny = 1e-300;
-        let mut b = x + 1.0 - a;
-        let mut c = 1.0 / tiny;
-        let mut d = 1.0 / b;
-        let mut h = d;
-        for i in 1..10_000 {
-            let an = -(i as f64) * (i as f64 - a);
-            b += 2.0;
-            d = an * d + b;
-            if d.abs() < tiny {
-                d = tiny;
-            }
-            c = b + an / c;
-            if c.abs() < tiny {
-                c = tiny;
-            }
-            d = 1.0 / d;
-            let del = d * c;
-            h *= del;
-            if (del - 1.0).abs() < 1e-16 {
-                break;
-            }
-        }
+        // Q(a, x) = e^(lead) / (x+1−a − 1(1−a)/(x+3−a − 2(2−a)/(x+5−a − …))) (DLMF 8.9.2's
+        // even contraction).
+        let h = 1.0
+            / continued_fraction(x + 1.0 - a, |n| {
+                let n = n as f64;
+                (-n * (n - a), x + 1.0 - a + 2.0 * n)
+            });
         1.0 - lead.exp() * h
     }
 }
@@ -99,47 +82,40 @@ pub fn beta_i(a: f64, b: f64, x: f64) -> f64 {
     }
 }
 
+/// The continued fraction of the regularised incomplete beta function (DLMF 8.17.22):
+/// I_x(a, b) = front / a · 1 / (1 + d₁/(1 + d₂/(1 + …))), with
+/// d₂ₘ₊₁ = −(a+m)(a+b+m)x / ((a+2m)(a+2m+1)) and d₂ₘ = m(b−m)x / ((a+2m−1)(a+2m)).
 fn beta_cf(a: f64, b: f64, x: f64) -> f64 {
-    let tiny = 1e-300;
-    let (qab, qap, qam) = (a + b, a + 1.0, a - 1.0);
-    let mut c = 1.0;
-    let mut d = 1.0 - qab * x / qap;
-    if d.abs() < tiny {
-        d = tiny;
-    }
-    d = 1.0 / d;
-    let mut h = d;
-    for m in 1..10_000 {
-        let m = m as f64;
-        let m2 = 2.0 * m;
-        let aa = m * (b - m) * x / ((qam + m2) * (a + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < tiny {
-            d = tiny;
+    let d = |n: u32| {
+        let m = (n / 2) as f64;
+        if n % 2 == 1 {
+            -(a + m) * (a + b + m) * x / ((a + 2.0 * m) * (a + 2.0 * m + 1.0))
+        } else {
+            m * (b - m) * x / ((a + 2.0 * m - 1.0) * (a + 2.0 * m))
         }
-        c = 1.0 + aa / c;
-        if c.abs() < tiny {
-            c = tiny;
-        }
-        d = 1.0 / d;
-        h *= d * c;
-        let aa = -(a + m) * (qab + m) * x / ((a + m2) * (qap + m2));
-        d = 1.0 + aa * d;
-        if d.abs() < tiny {
-            d = tiny;
-        }
-        c = 1.0 + aa / c;
-        if c.abs() < tiny {
-            c = tiny;
-        }
-        d = 1.0 / d;
-        let del = d * c;
-        h *= del;
-        if (del - 1.0).abs() < 1e-16 {
+    };
+    1.0 / continued_fraction(1.0, |n| (d(n), 1.0))
+}
+
+/// b₀ + a₁/(b₁ + a₂/(b₂ + …)), `terms(n)` = (aₙ, bₙ), by the modified Lentz method: the running
+/// convergent is multiplied by the ratio C·D of successive ones, C and D kept away from zero
+/// (Lentz 1976; Thompson & Barnett 1986).
+fn continued_fraction(b0: f64, terms: impl Fn(u32) -> (f64, f64)) -> f64 {
+    const TINY: f64 = 1e-300;
+    let away_from_zero = |v: f64| if v.abs() < TINY { TINY } else { v };
+    let mut f = away_from_zero(b0);
+    let (mut c, mut d) = (f, 0.0);
+    for n in 1..20_000 {
+        let (an, bn) = terms(n);
+        d = 1.0 / away_from_zero(bn + an * d);
+        c = away_from_zero(bn + an / c);
+        let ratio = c * d;
+        f *= ratio;
+        if (ratio - 1.0).abs() < 1e-16 {
             break;
         }
     }
-    h
+    f
 }
 
 /// χ² CDF with k degrees of freedom.
