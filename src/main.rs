@@ -99,6 +99,11 @@ enum McCommand {
         /// Thread counts to time, comma-separated.
         #[arg(long, default_value = "1,2", value_delimiter = ',')]
         threads: Vec<usize>,
+        /// Passes over the thread counts, interleaved (1, 2, 1, 2, …): a virtual machine's core
+        /// speed drifts by ±15 % over a minute, so one pass can mislead; the summary is the
+        /// median of each thread count's rates.
+        #[arg(long, default_value_t = 1)]
+        repeat: usize,
     },
 }
 
@@ -861,6 +866,7 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
             stop_time,
             output_interval,
             threads,
+            repeat,
         } => {
             let toml = format!(
                 "name = \"bench-case2\"\nseed = 1\nruns = {runs}\ncase = \"2\"\nstop_time_s = {stop_time:?}\noutput_interval_s = {output_interval:?}\n\n[initial_state]\nposition_lvlh_m = [{{ dist = \"normal\", sigma = 10.0 }}, {{ dist = \"normal\", sigma = 10.0 }}, {{ dist = \"normal\", sigma = 10.0 }}]\nvelocity_lvlh_m_s = [{{ dist = \"normal\", sigma = 0.01 }}, {{ dist = \"normal\", sigma = 0.01 }}, {{ dist = \"normal\", sigma = 0.01 }}]\n"
@@ -873,21 +879,43 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
                 "case 2 at 32 Hz, {stop_time} s, outputs every {output_interval} s, {runs} runs; load average before: {}",
                 load.trim()
             );
-            let mut base = None;
-            for t in threads {
-                let cpu0 = cpu_seconds();
-                let start = std::time::Instant::now();
-                let out = ex
-                    .run_all(&p, t, None, &|| {})
-                    .map_err(anyhow::Error::msg)?;
-                let secs = start.elapsed().as_secs_f64();
-                let cpu = cpu_seconds() - cpu0;
-                let rate = out.len() as f64 / secs;
-                let speedup = base.map_or(1.0, |b: f64| rate / b);
-                base.get_or_insert(rate);
+            let mut rates: Vec<Vec<f64>> = vec![Vec::new(); threads.len()];
+            for pass in 0..repeat.max(1) {
+                for (i, &t) in threads.iter().enumerate() {
+                    let cpu0 = cpu_seconds();
+                    let start = std::time::Instant::now();
+                    let out = ex
+                        .run_all(&p, t, None, &|| {})
+                        .map_err(anyhow::Error::msg)?;
+                    let secs = start.elapsed().as_secs_f64();
+                    let cpu = cpu_seconds() - cpu0;
+                    let rate = out.len() as f64 / secs;
+                    rates[i].push(rate);
+                    println!(
+                        "pass {}: {t} thread(s): {rate:.2} runs/s ({secs:.1} s wall, {cpu:.1} s CPU, {:.1} ms CPU per run)",
+                        pass + 1,
+                        1e3 * cpu / out.len() as f64
+                    );
+                }
+            }
+            let median = |v: &[f64]| {
+                let mut v = v.to_vec();
+                v.sort_by(f64::total_cmp);
+                let n = v.len();
+                if n % 2 == 1 {
+                    v[n / 2]
+                } else {
+                    0.5 * (v[n / 2 - 1] + v[n / 2])
+                }
+            };
+            let first = median(&rates[0]);
+            for (t, r) in threads.iter().zip(&rates) {
+                let m = median(r);
                 println!(
-                    "{t} thread(s): {:.2} runs/s ({secs:.1} s wall, {cpu:.1} s CPU), ×{speedup:.2} vs the first",
-                    rate
+                    "{t} thread(s): median {m:.2} runs/s over {} pass(es), ×{:.2} vs {} thread(s)",
+                    r.len(),
+                    m / first,
+                    threads[0]
                 );
             }
             Ok(())
