@@ -112,6 +112,8 @@ pub struct SphericalHarmonicGravity {
     /// Scratch: `ρⁿ Ā_nm` at `m·nn + n` for `m ≤ mmax + 2` (zero for `m > n` and for the two
     /// columns beyond `mmax`, which are never written).
     p: Vec<f64>,
+    /// Run the copy of the kernel compiled for AVX2 (detected once, at construction).
+    avx2: bool,
 }
 
 impl SphericalHarmonicGravity {
@@ -188,6 +190,7 @@ impl SphericalHarmonicGravity {
             coef,
             diag,
             p: vec![0.0; (mmax + 3) * nn],
+            avx2: avx2_detected(),
         })
     }
 
@@ -229,12 +232,31 @@ impl SphericalHarmonicGravity {
         self.dispatch::<true>(r_m)
     }
 
-    /// The kernel for this evaluator's size: square fields of the small degrees the cases use
-    /// get a copy compiled for their degree (every loop bound a constant, so the loops unroll
-    /// and the table indexing needs no checks); any other size runs the general one. Both are
-    /// the same arithmetic in the same order: the results are bit-identical.
+    /// The kernel for this CPU and this evaluator's size. Square fields of the small degrees
+    /// the cases use get a copy compiled for their degree (every loop bound a constant, so the
+    /// loops unroll and the table indexing needs no checks); any other size runs the general
+    /// one. On x86-64 with AVX2 the same source is compiled a second time with AVX2 enabled, so
+    /// the coefficient lanes go four to a register instead of two. Every copy is the same IEEE
+    /// operations in the same order (no FMA: Rust never fuses a multiply and an add on its
+    /// own), so the results are bit-identical whichever runs (tested).
     #[inline]
     fn dispatch<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
+        #[cfg(target_arch = "x86_64")]
+        if self.avx2 {
+            // SAFETY: AVX2 was detected on this CPU when the evaluator was built.
+            return unsafe { self.sized_avx2::<GRAD>(r_m) };
+        }
+        self.sized::<GRAD>(r_m)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn sized_avx2<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
+        self.sized::<GRAD>(r_m)
+    }
+
+    #[inline(always)]
+    fn sized<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
         if self.degree == self.order {
             match self.degree {
                 4 => return self.eval::<GRAD, 4>(r_m),
@@ -245,7 +267,49 @@ impl SphericalHarmonicGravity {
         self.eval::<GRAD, 0>(r_m)
     }
 
+    /// Every compiled copy of the kernel that can run here, at `r_m` (tests: they must agree
+    /// bit for bit): the general one, the size-specialised one, and each again with AVX2.
+    #[cfg(test)]
+    pub(crate) fn every_kernel(
+        &mut self,
+        r_m: &Vec3,
+        grad: bool,
+    ) -> Vec<(&'static str, GravitySample)> {
+        let mut out = if grad {
+            vec![
+                ("general", self.eval::<true, 0>(r_m)),
+                ("sized", self.sized::<true>(r_m)),
+            ]
+        } else {
+            vec![
+                ("general", self.eval::<false, 0>(r_m)),
+                ("sized", self.sized::<false>(r_m)),
+            ]
+        };
+        #[cfg(target_arch = "x86_64")]
+        if avx2_detected() {
+            // SAFETY: AVX2 is present.
+            unsafe {
+                if grad {
+                    out.push(("general avx2", self.general_avx2::<true>(r_m)));
+                    out.push(("sized avx2", self.sized_avx2::<true>(r_m)));
+                } else {
+                    out.push(("general avx2", self.general_avx2::<false>(r_m)));
+                    out.push(("sized avx2", self.sized_avx2::<false>(r_m)));
+                }
+            }
+        }
+        out
+    }
+
+    #[cfg(all(test, target_arch = "x86_64"))]
+    #[target_feature(enable = "avx2")]
+    unsafe fn general_avx2<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
+        self.eval::<GRAD, 0>(r_m)
+    }
+
     /// `D > 0`: the kernel for degree = order = `D` (the caller checked); `D = 0`: any size.
+    #[inline(always)]
     fn eval<const GRAD: bool, const D: usize>(&mut self, r_m: &Vec3) -> GravitySample {
         let r2 = r_m.norm_squared();
         let r = r2.sqrt();
@@ -384,5 +448,17 @@ impl SphericalHarmonicGravity {
             gradient,
             gradient_nonspherical,
         }
+    }
+}
+
+/// Whether this CPU runs AVX2 (x86-64; std caches the answer).
+fn avx2_detected() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }

@@ -337,3 +337,40 @@ fn potential_matches_textbook_formula_degree4() {
         );
     }
 }
+
+/// Every compiled copy of the kernel (general, size-specialised, each with and without AVX2)
+/// gives the same bits: the dispatch may pick any of them on any machine, and a run must not
+/// depend on which (Monte Carlo replays, the FMU on another host).
+#[test]
+fn every_kernel_copy_is_bit_identical() {
+    let ggm = GravityField::gemt1();
+    let mut checked = 0;
+    for (d, o) in [(4, 4), (8, 8), (8, 6), (12, 12), (20, 15)] {
+        let mut g = SphericalHarmonicGravity::new(&ggm, d, o).unwrap();
+        for r in points() {
+            for grad in [false, true] {
+                let all = g.every_kernel(&r, grad);
+                let (n0, first) = &all[0];
+                for (name, x) in &all[1..] {
+                    let bits = |s: &GravitySample| {
+                        let mut v = vec![s.potential.to_bits(), s.potential_nonspherical.to_bits()];
+                        v.extend(s.acceleration.iter().map(|x| x.to_bits()));
+                        v.extend(s.acceleration_nonspherical.iter().map(|x| x.to_bits()));
+                        for m in [s.gradient, s.gradient_nonspherical].into_iter().flatten() {
+                            v.extend(m.iter().map(|x| x.to_bits()));
+                        }
+                        v
+                    };
+                    assert_eq!(
+                        bits(first),
+                        bits(x),
+                        "{d}x{o} at {r:?}, gradient {grad}: {n0} vs {name}"
+                    );
+                    checked += 1;
+                }
+            }
+        }
+    }
+    // Two copies without AVX2, four with: at least the general/sized pair everywhere.
+    assert!(checked >= 5 * points().len() * 2, "{checked} comparisons");
+}
