@@ -23,6 +23,7 @@
 //! 1 by more than 1e-12 or whose degree-1 coefficients are non-zero. A missing C̄00 line means 1.
 
 use std::path::Path;
+use std::sync::{Arc, Mutex};
 
 use thiserror::Error;
 
@@ -110,14 +111,53 @@ impl GravityField {
     /// Read a `.gfc` file.
     pub fn from_gfc_file(path: impl AsRef<Path>) -> Result<GravityField, GfcError> {
         let path = path.as_ref();
+        let text = Self::read_gfc(path)?;
+        Self::from_gfc_str(&text, &path.display().to_string())
+    }
+
+    /// [`Self::from_gfc_file`], parsed once per process for the same path and the same
+    /// bytes: the file is read on every call, and when path and contents equal those of one
+    /// of the last few fields parsed, that field is shared instead of parsed again. A Monte
+    /// Carlo campaign builds an FMU instance per run, and parsing the 360×360 GGM05C file
+    /// costs about 170 M instructions, more than a 5-minute run of case 7C; reading and
+    /// comparing the bytes costs about 1 %. A file edited between runs is parsed afresh;
+    /// failures are not kept.
+    pub fn from_gfc_file_shared(path: impl AsRef<Path>) -> Result<Arc<GravityField>, GfcError> {
+        /// Fields kept: enough for a campaign mixing a few fields, small in memory (GGM05C
+        /// is 7 MB of text and 1 MB of coefficients).
+        const KEPT: usize = 4;
+        type Kept = Vec<(String, String, Arc<GravityField>)>;
+        static PARSED: Mutex<Kept> = Mutex::new(Vec::new());
+        let path = path.as_ref();
         let name = path.display().to_string();
-        let text = crate::limits::read_regular_text(path, crate::limits::MAX_DATA_FILE_BYTES)
-            .map_err(|e| GfcError {
-                source_name: name.clone(),
+        let text = Self::read_gfc(path)?;
+        let lock = || {
+            PARSED
+                .lock()
+                .unwrap_or_else(|poisoned| poisoned.into_inner())
+        };
+        if let Some((_, _, f)) = lock().iter().find(|(n, t, _)| *n == name && *t == text) {
+            return Ok(Arc::clone(f));
+        }
+        // Parsed outside the lock: other threads' runs go on meanwhile.
+        let field = Arc::new(Self::from_gfc_str(&text, &name)?);
+        let mut kept = lock();
+        kept.retain(|(n, _, _)| *n != name);
+        if kept.len() >= KEPT {
+            kept.remove(0);
+        }
+        kept.push((name, text, Arc::clone(&field)));
+        Ok(field)
+    }
+
+    fn read_gfc(path: &Path) -> Result<String, GfcError> {
+        crate::limits::read_regular_text(path, crate::limits::MAX_DATA_FILE_BYTES).map_err(|e| {
+            GfcError {
+                source_name: path.display().to_string(),
                 line: 0,
                 message: format!("cannot read file: {e}"),
-            })?;
-        Self::from_gfc_str(&text, &name)
+            }
+        })
     }
 
     /// Parse `.gfc` text; `source_name` is used in error messages and [`GravityField::source`].
@@ -681,5 +721,49 @@ gfc     4    3    0.990856766672D-06 -0.200956723567D-06  1.0D-12 1.0D-12
         assert_eq!((l, m.contains("unknown data line key")), (8, true), "{m}");
         let e = GravityField::from_gfc_file("/nonexistent/x.gfc").unwrap_err();
         assert_eq!((e.line, e.source_name.as_str()), (0, "/nonexistent/x.gfc"));
+    }
+
+    /// The shared loader parses a file once for the same path and bytes, and again when the
+    /// bytes change (an edit between runs is never served stale); failures are not kept.
+    #[test]
+    fn shared_loader_reuses_only_identical_files() {
+        let dir = std::env::temp_dir().join(format!("sixdof-gfc-shared-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("f.gfc");
+        let body = |c20: &str| {
+            let mut t = format!("{HEAD}end_of_head\ngfc 0 0 1.0 0.0\ngfc 2 0 {c20} 0.0\n");
+            for (n, m) in [(2, 1), (2, 2), (3, 0), (3, 1), (3, 2), (3, 3)] {
+                let s = if m == 0 { 0.0 } else { 3.0e-7 };
+                t += &format!("gfc {n} {m} 2.0e-6 {s:e}\n");
+            }
+            t
+        };
+        std::fs::write(&path, body("-4.84e-4")).unwrap();
+        let a = GravityField::from_gfc_file_shared(&path).unwrap();
+        let b = GravityField::from_gfc_file_shared(&path).unwrap();
+        assert!(Arc::ptr_eq(&a, &b), "same bytes: one parse");
+        assert_eq!(*a, GravityField::from_gfc_file(&path).unwrap());
+        // Same length, one digit changed: parsed again, the new value.
+        std::fs::write(&path, body("-4.85e-4")).unwrap();
+        let c = GravityField::from_gfc_file_shared(&path).unwrap();
+        assert!(!Arc::ptr_eq(&a, &c));
+        assert_eq!(c.c[2][0], -4.85e-4);
+        // A broken file is refused every time, and the fixed file loads again afterwards.
+        std::fs::write(&path, body("x")).unwrap();
+        for _ in 0..2 {
+            let e = GravityField::from_gfc_file_shared(&path).unwrap_err();
+            assert!(e.to_string().contains("bad number `x`"), "{e}");
+        }
+        std::fs::write(&path, body("-4.85e-4")).unwrap();
+        assert_eq!(
+            GravityField::from_gfc_file_shared(&path).unwrap().c[2][0],
+            -4.85e-4
+        );
+        // The same bytes under another path are that path's own field (its `source`).
+        let other = dir.join("g.gfc");
+        std::fs::write(&other, body("-4.85e-4")).unwrap();
+        let d = GravityField::from_gfc_file_shared(&other).unwrap();
+        assert_eq!(d.source, other.display().to_string());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
