@@ -96,6 +96,56 @@ pub fn read_regular_text(path: &Path, max_bytes: u64) -> Result<String, ReadErro
     })
 }
 
+/// Files parsed once per process: the last few parsed values, each under its path and the
+/// exact bytes it was parsed from. A Monte Carlo campaign builds an FMU instance per run, and
+/// each would otherwise parse the same gravity field and ephemeris again (GGM05C: about 170 M
+/// instructions; the ephemeris' checksum over 2.9 MB: about 12 M cycles). The caller still
+/// reads the file every time, so an edit between runs is parsed afresh, never served stale;
+/// failures are not kept.
+pub struct ParsedOnce<T> {
+    kept: std::sync::Mutex<Vec<(String, Vec<u8>, std::sync::Arc<T>)>>,
+}
+
+impl<T> ParsedOnce<T> {
+    /// Values kept (a campaign mixing a few files; GGM05C is 7 MB of text).
+    const KEPT: usize = 4;
+
+    pub const fn new() -> Self {
+        Self {
+            kept: std::sync::Mutex::new(Vec::new()),
+        }
+    }
+
+    /// The value parsed from `bytes` read from `name`: the kept one if both match, else
+    /// `parse(&bytes)` (outside the lock, so other threads' runs go on), kept on success.
+    pub fn get_or_parse<E>(
+        &self,
+        name: &str,
+        bytes: Vec<u8>,
+        parse: impl FnOnce(&[u8]) -> Result<T, E>,
+    ) -> Result<std::sync::Arc<T>, E> {
+        // A panic elsewhere while the lock was held leaves the list itself valid.
+        let lock = || self.kept.lock().unwrap_or_else(|p| p.into_inner());
+        if let Some((_, _, v)) = lock().iter().find(|(n, b, _)| n == name && *b == bytes) {
+            return Ok(std::sync::Arc::clone(v));
+        }
+        let v = std::sync::Arc::new(parse(&bytes)?);
+        let mut kept = lock();
+        kept.retain(|(n, _, _)| n != name);
+        if kept.len() >= Self::KEPT {
+            kept.remove(0);
+        }
+        kept.push((name.to_string(), bytes, std::sync::Arc::clone(&v)));
+        Ok(v)
+    }
+}
+
+impl<T> Default for ParsedOnce<T> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -62,8 +62,10 @@
 
 use crate::frames::chebyshev_file::{self, rd_f64, ContainerError};
 use crate::frames::time::{JD_J2000, SECONDS_PER_DAY};
+use crate::limits::ParsedOnce;
 use crate::math::Vec3;
 use std::path::Path;
+use std::sync::Arc;
 
 const MAGIC: [u8; 8] = *b"SXDEPH\x00\x01";
 /// Largest number of Chebyshev coefficients per component the evaluator handles.
@@ -170,6 +172,20 @@ impl Ephemeris {
             source,
         })?;
         Self::from_bytes(&bytes, &name)
+    }
+
+    /// [`Self::load`], parsed and checked once per process for the same path and the same
+    /// bytes ([`crate::limits::ParsedOnce`]): the file is read on every call and parsed again
+    /// when it changed.
+    pub fn load_shared(path: impl AsRef<Path>) -> Result<Arc<Ephemeris>, EphemerisError> {
+        static PARSED: ParsedOnce<Ephemeris> = ParsedOnce::new();
+        let p = path.as_ref();
+        let name = p.display().to_string();
+        let bytes = chebyshev_file::read(p).map_err(|source| EphemerisError::Io {
+            path: name.clone(),
+            source,
+        })?;
+        PARSED.get_or_parse(&name, bytes, |b| Self::from_bytes(b, &name))
     }
 
     /// Parse and validate the bytes of an ephemeris file; `name` is used in error messages.
@@ -889,5 +905,36 @@ mod tests {
             }
         }
         assert!(n > 5_000, "{n} epochs");
+    }
+
+    /// The shared loader checks a file once for the same path and bytes; a corrupted copy
+    /// under the same path is read, refused by its checksum, and not kept.
+    #[test]
+    fn shared_loader_reuses_only_identical_files() {
+        let dir = std::env::temp_dir().join(format!("sixdof-eph-shared-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("de405.bin");
+        let good = std::fs::read(DE405).unwrap();
+        std::fs::write(&path, &good).unwrap();
+        let a = Ephemeris::load_shared(&path).unwrap();
+        let b = Ephemeris::load_shared(&path).unwrap();
+        assert!(Arc::ptr_eq(&a, &b), "same bytes: one parse");
+        let t = 3.0e8;
+        assert_eq!(
+            a.geocentric_sun_moon_positions_j2000(t).unwrap(),
+            Ephemeris::load(DE405)
+                .unwrap()
+                .geocentric_sun_moon_positions_j2000(t)
+                .unwrap()
+        );
+        let mut bad = good.clone();
+        let k = bad.len() / 2;
+        bad[k] ^= 1;
+        std::fs::write(&path, &bad).unwrap();
+        let e = Ephemeris::load_shared(&path).unwrap_err().to_string();
+        assert!(e.contains("checksum"), "{e}");
+        std::fs::write(&path, &good).unwrap();
+        assert!(Arc::ptr_eq(&a, &Ephemeris::load_shared(&path).unwrap()));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

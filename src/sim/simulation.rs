@@ -213,7 +213,8 @@ fn frame_rotation(w: &Vec3) -> Mat3 {
 /// kernels (`third_body.kernels`).
 #[derive(Debug, Clone)]
 pub enum SunMoonSource {
-    Compact(Ephemeris),
+    /// Shared by the runs of a process (parsed once per file contents).
+    Compact(std::sync::Arc<Ephemeris>),
     Kernels(Kernels),
 }
 
@@ -224,7 +225,7 @@ impl SunMoonSource {
         data: &DataDir,
     ) -> Result<Self, String> {
         if spec.kernels.is_empty() {
-            Ephemeris::load(data.file(&spec.ephemeris))
+            Ephemeris::load_shared(data.file(&spec.ephemeris))
                 .map(SunMoonSource::Compact)
                 .map_err(|e| e.to_string())
         } else {

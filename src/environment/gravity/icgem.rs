@@ -22,8 +22,9 @@
 //! file can never be silently mis-evaluated, the loader *rejects* files whose C̄00 differs from
 //! 1 by more than 1e-12 or whose degree-1 coefficients are non-zero. A missing C̄00 line means 1.
 
+use crate::limits::ParsedOnce;
 use std::path::Path;
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use thiserror::Error;
 
@@ -116,38 +117,18 @@ impl GravityField {
     }
 
     /// [`Self::from_gfc_file`], parsed once per process for the same path and the same
-    /// bytes: the file is read on every call, and when path and contents equal those of one
-    /// of the last few fields parsed, that field is shared instead of parsed again. A Monte
-    /// Carlo campaign builds an FMU instance per run, and parsing the 360×360 GGM05C file
-    /// costs about 170 M instructions, more than a 5-minute run of case 7C; reading and
-    /// comparing the bytes costs about 1 %. A file edited between runs is parsed afresh;
-    /// failures are not kept.
+    /// bytes ([`crate::limits::ParsedOnce`]): the file is read on every call and parsed
+    /// again when it changed.
     pub fn from_gfc_file_shared(path: impl AsRef<Path>) -> Result<Arc<GravityField>, GfcError> {
-        /// Fields kept: enough for a campaign mixing a few fields, small in memory (GGM05C
-        /// is 7 MB of text and 1 MB of coefficients).
-        const KEPT: usize = 4;
-        type Kept = Vec<(String, String, Arc<GravityField>)>;
-        static PARSED: Mutex<Kept> = Mutex::new(Vec::new());
+        static PARSED: ParsedOnce<GravityField> = ParsedOnce::new();
         let path = path.as_ref();
         let name = path.display().to_string();
         let text = Self::read_gfc(path)?;
-        let lock = || {
-            PARSED
-                .lock()
-                .unwrap_or_else(|poisoned| poisoned.into_inner())
-        };
-        if let Some((_, _, f)) = lock().iter().find(|(n, t, _)| *n == name && *t == text) {
-            return Ok(Arc::clone(f));
-        }
-        // Parsed outside the lock: other threads' runs go on meanwhile.
-        let field = Arc::new(Self::from_gfc_str(&text, &name)?);
-        let mut kept = lock();
-        kept.retain(|(n, _, _)| *n != name);
-        if kept.len() >= KEPT {
-            kept.remove(0);
-        }
-        kept.push((name, text, Arc::clone(&field)));
-        Ok(field)
+        PARSED.get_or_parse(&name, text.into_bytes(), |b| {
+            // The bytes are the String's read above.
+            let text = std::str::from_utf8(b).expect("read as UTF-8 text");
+            Self::from_gfc_str(text, &name)
+        })
     }
 
     fn read_gfc(path: &Path) -> Result<String, GfcError> {
