@@ -103,8 +103,11 @@ pub fn read_regular_text(path: &Path, max_bytes: u64) -> Result<String, ReadErro
 /// reads the file every time, so an edit between runs is parsed afresh, never served stale;
 /// failures are not kept.
 pub struct ParsedOnce<T> {
-    kept: std::sync::Mutex<Vec<(String, Vec<u8>, std::sync::Arc<T>)>>,
+    kept: std::sync::Mutex<Vec<Parsed<T>>>,
 }
+
+/// A kept value: the path it was read from, the bytes, the value.
+type Parsed<T> = (String, Vec<u8>, std::sync::Arc<T>);
 
 impl<T> ParsedOnce<T> {
     /// Values kept (a campaign mixing a few files; GGM05C is 7 MB of text).
