@@ -14,7 +14,7 @@ use crate::environment::spice::{Kernels, SpiceError};
 use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
-use crate::frames::geodetic::fixed_to_geodetic;
+use crate::frames::geodetic::{fixed_to_geodetic, Geodetic};
 use crate::frames::moon_orientation::MoonOrientation;
 use crate::frames::time::TimeModel;
 use crate::math::{Mat3, Quat, Vec3};
@@ -645,7 +645,7 @@ impl Simulation {
         let earth = self
             .scratch
             .earth_at(t, self.models.earth.pn_epoch_t_sim(t));
-        let res = self.context_with(t, &mut pn, &mut day, earth);
+        let res = self.context_with(t, &mut pn, &mut day, earth, false);
         self.scratch.met_day = day;
         self.scratch.pn = pn;
         let (ctx, warning) = res?;
@@ -678,6 +678,7 @@ impl Simulation {
         pn_memo: &mut PnCache,
         met_day: &mut MetDayMemo,
         earth_at_t: Option<EarthAttitude>,
+        for_output: bool,
     ) -> Result<(StepContext, Option<AirError>), SimError> {
         let mut ctx = self.loads_context(t);
         // The memo survives across steps, so the nutation series runs once per 60 s; the
@@ -692,14 +693,25 @@ impl Simulation {
                 Some(e) => e,
                 None => self.models.earth.evaluate_in_step(t, t, pn_memo),
             };
-            let air = match air_state(
-                atm,
-                &self.models.time,
-                t,
-                &self.state.r_j2000_m,
-                &earth.t_j2000_to_fixed,
-                met_day,
-            ) {
+            // The held air is used by the step only through drag; without drag (cases 5A–5C)
+            // only its range check is made here, and `outputs` evaluates the air of its rows
+            // itself (`for_output`), from the same state with the same function: same values.
+            let held = !self.models.continuous;
+            let need_air = for_output || (held && self.models.drag_cda_over_m.is_some());
+            let air = if need_air {
+                air_state(
+                    atm,
+                    &self.models.time,
+                    t,
+                    &self.state.r_j2000_m,
+                    &earth.t_j2000_to_fixed,
+                    met_day,
+                )
+            } else {
+                air_range_check(atm, t, &self.state.r_j2000_m, &earth.t_j2000_to_fixed)
+                    .map(|()| AirState::default())
+            };
+            let air = match air {
                 Ok(a) => a,
                 Err(e @ AirError::AboveModel { .. }) => {
                     let a = e.fallback();
@@ -713,7 +725,7 @@ impl Simulation {
                     })
                 }
             };
-            if !self.models.continuous {
+            if held && need_air {
                 ctx.air = Some(air);
             }
         }
@@ -1025,7 +1037,7 @@ impl Simulation {
     pub fn outputs(&mut self) -> Outputs {
         let mut pn = std::mem::take(&mut self.scratch.pn);
         let mut day = self.scratch.met_day;
-        let ctx = match self.context_with(self.t, &mut pn, &mut day, None) {
+        let ctx = match self.context_with(self.t, &mut pn, &mut day, None, true) {
             Ok((c, _)) => c,
             Err(_) => self.loads_context(self.t),
         };
@@ -1048,7 +1060,7 @@ impl Simulation {
         let geo = if moon_central {
             // Selenocentric spherical latitude, longitude (PA frame) and height above the mean
             // radius: the Moon has no reference ellipsoid here.
-            crate::frames::geodetic::Geodetic {
+            Geodetic {
                 lat_rad: (r_fixed.z / r_fixed.norm()).asin(),
                 lon_rad: r_fixed.y.atan2(r_fixed.x),
                 alt_m: r_fixed.norm() - MOON_MEAN_RADIUS_M,
@@ -1163,7 +1175,16 @@ fn air_state(
     t_j2000_to_fixed: &Mat3,
     met_day: &mut MetDayMemo,
 ) -> Result<AirState, AirError> {
-    let g = fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000));
+    // The constant density ignores the place: no geodetic point for it (0, 0, 0 is passed).
+    let g = if atm.depends_on_position() {
+        fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000))
+    } else {
+        Geodetic {
+            lat_rad: 0.0,
+            lon_rad: 0.0,
+            alt_m: 0.0,
+        }
+    };
     let wind = reference_wind_j2000(r_j2000);
     let utc = time.utc_j2000_s(t);
     match atm.evaluate(met_day, utc, g.lat_rad, g.lon_rad, g.alt_m) {
@@ -1172,17 +1193,38 @@ fn air_state(
             temperature_k: a.temperature.unwrap_or(0.0),
             wind_j2000_m_s: wind,
         }),
-        Err(AtmosphereError::AltitudeOutOfRange {
+        Err(e) => Err(air_error(t, e)),
+    }
+}
+
+/// [`air_state`]'s range check alone (the geodetic altitude against the model's range, the
+/// same error as [`air_state`] for the same state), for a step that does not use the air.
+fn air_range_check(
+    atm: &Atmosphere,
+    t: f64,
+    r_j2000: &Vec3,
+    t_j2000_to_fixed: &Mat3,
+) -> Result<(), AirError> {
+    if !atm.depends_on_position() {
+        return Ok(());
+    }
+    let g = fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000));
+    atm.check_altitude(g.alt_m).map_err(|e| air_error(t, e))
+}
+
+fn air_error(t: f64, e: AtmosphereError) -> AirError {
+    match e {
+        AtmosphereError::AltitudeOutOfRange {
             altitude_m,
             min_m,
             max_m,
-        }) if altitude_m > max_m => Err(AirError::AboveModel {
+        } if altitude_m > max_m => AirError::AboveModel {
             t,
             altitude_m,
             min_m,
             max_m,
-        }),
-        Err(e) => Err(AirError::Fatal(format!("atmosphere at t = {t} s: {e}"))),
+        },
+        e => AirError::Fatal(format!("atmosphere at t = {t} s: {e}")),
     }
 }
 
@@ -1458,34 +1500,51 @@ mod tests {
 
     #[test]
     fn altitude_above_the_atmosphere_model_is_reported_once() {
-        // 6B's vehicle and atmosphere on an orbit reaching ~3 000 km, above MET's 2 500 km.
-        let mut sc = crate::sim::scenario::case("6B").unwrap();
-        sc.orbit.velocity_j2000_m_s = [140.0, -8_100.0, 1_570.0];
-        sc.run.duration_s = 3_600.0;
-        let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
-        let rows = sim.run(|_| {}).unwrap();
-        let high = rows.iter().filter(|o| o.altitude_m > 2.5e6).count();
-        assert!(high > 0, "orbit never leaves the model range");
-        assert_eq!(sim.warnings().len(), 1, "{:?}", sim.warnings());
-        assert!(sim.warnings()[0].contains("above the atmosphere model's range"));
-        assert!(rows
-            .iter()
-            .filter(|o| o.altitude_m > 2.5e6)
-            .all(|o| o.density_kg_m3 == 0.0));
+        // 6B's vehicle and atmosphere on an orbit reaching ~3 000 km, above MET's 2 500 km;
+        // and 5B's (MET without drag: the steps check the range without evaluating the air).
+        for id in ["6B", "5B"] {
+            let mut sc = crate::sim::scenario::case(id).unwrap();
+            sc.orbit.position_j2000_m = crate::sim::scenario::case("6B")
+                .unwrap()
+                .orbit
+                .position_j2000_m;
+            sc.orbit.velocity_j2000_m_s = [140.0, -8_100.0, 1_570.0];
+            sc.run.duration_s = 3_600.0;
+            let mut sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+            let rows = sim.run(|_| {}).unwrap();
+            let high = rows.iter().filter(|o| o.altitude_m > 2.5e6).count();
+            assert!(high > 0, "{id}: orbit never leaves the model range");
+            assert_eq!(sim.warnings().len(), 1, "{id}: {:?}", sim.warnings());
+            assert!(sim.warnings()[0].contains("above the atmosphere model's range"));
+            assert!(rows
+                .iter()
+                .filter(|o| o.altitude_m > 2.5e6)
+                .all(|o| o.density_kg_m3 == 0.0));
+            assert!(rows
+                .iter()
+                .filter(|o| o.altitude_m < 2.4e6)
+                .all(|o| o.density_kg_m3 > 0.0));
+        }
     }
 
     #[test]
     fn below_the_atmosphere_model_is_an_error_in_both_schedulings() {
         // 80 km altitude, under MET's 90 km floor: never flown without drag.
-        for scheduling in [Scheduling::Reference, Scheduling::Continuous] {
-            let mut sc = crate::sim::scenario::case("6B").unwrap();
+        // With drag (6B) and without (5B: the range check alone).
+        for (id, scheduling) in [
+            ("6B", Scheduling::Reference),
+            ("6B", Scheduling::Continuous),
+            ("5B", Scheduling::Reference),
+            ("5B", Scheduling::Continuous),
+        ] {
+            let mut sc = crate::sim::scenario::case(id).unwrap();
             sc.earth.scheduling = scheduling;
             sc.orbit.position_j2000_m = [6_458_137.0, 0.0, 0.0];
             sc.orbit.velocity_j2000_m_s = [0.0, 7_850.0, 0.0];
             let err = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap_err();
             assert!(
-                err.to_string().contains("atmosphere at t = 0 s"),
-                "{scheduling:?}: {err}"
+                err.to_string().contains("atmosphere at t = 0 s: altitude"),
+                "{id} {scheduling:?}: {err}"
             );
         }
     }

@@ -343,7 +343,8 @@ impl MetState {
     }
 }
 
-fn check_altitude(altitude_m: f64) -> Result<(), AtmosphereError> {
+/// The altitude check of [`MetModel::evaluate_with_sun`] (non-finite, or outside 90–2 500 km).
+pub(super) fn check_altitude(altitude_m: f64) -> Result<(), AtmosphereError> {
     if !altitude_m.is_finite() {
         return Err(AtmosphereError::NonFiniteInput);
     }

@@ -80,6 +80,20 @@ impl Atmosphere {
         }
     }
 
+    /// Whether [`Atmosphere::evaluate`] depends on the place (the constant density does not).
+    pub fn depends_on_position(&self) -> bool {
+        matches!(self, Atmosphere::Met { .. })
+    }
+
+    /// The altitude check [`Atmosphere::evaluate`] makes first, alone: the same error for the
+    /// same altitude, without evaluating the model (for a caller that needs only the check).
+    pub fn check_altitude(&self, altitude_m: f64) -> Result<(), AtmosphereError> {
+        match self {
+            Atmosphere::Met { .. } => met::check_altitude(altitude_m),
+            Atmosphere::Constant { .. } => Ok(()),
+        }
+    }
+
     /// Evaluate at UTC `utc_j2000_s` and geodetic latitude/longitude (rad) and altitude (m).
     /// `memo` keeps MET's date terms between calls (a fresh one for a single evaluation).
     pub fn evaluate(
