@@ -164,14 +164,19 @@ pub struct Ephemeris {
 impl Ephemeris {
     /// Read and validate an ephemeris file.
     pub fn load(path: impl AsRef<Path>) -> Result<Ephemeris, EphemerisError> {
-        let p = path.as_ref();
+        let (name, bytes) = Self::read(path.as_ref())?;
+        Self::from_bytes(&bytes, &name)
+    }
+
+    /// The file's name (for messages) and bytes: regular files only, bounded (see
+    /// `chebyshev_file::read`).
+    fn read(p: &Path) -> Result<(String, Vec<u8>), EphemerisError> {
         let name = p.display().to_string();
-        // Regular files only, bounded (see `chebyshev_file::read`).
         let bytes = chebyshev_file::read(p).map_err(|source| EphemerisError::Io {
             path: name.clone(),
             source,
         })?;
-        Self::from_bytes(&bytes, &name)
+        Ok((name, bytes))
     }
 
     /// [`Self::load`], parsed and checked once per process for the same path and the same
@@ -179,12 +184,7 @@ impl Ephemeris {
     /// when it changed.
     pub fn load_shared(path: impl AsRef<Path>) -> Result<Arc<Ephemeris>, EphemerisError> {
         static PARSED: ParsedOnce<Ephemeris> = ParsedOnce::new();
-        let p = path.as_ref();
-        let name = p.display().to_string();
-        let bytes = chebyshev_file::read(p).map_err(|source| EphemerisError::Io {
-            path: name.clone(),
-            source,
-        })?;
+        let (name, bytes) = Self::read(path.as_ref())?;
         PARSED.get_or_parse(&name, bytes, |b| Self::from_bytes(b, &name))
     }
 
