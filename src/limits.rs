@@ -102,14 +102,15 @@ pub fn read_regular_text(path: &Path, max_bytes: u64) -> Result<String, ReadErro
 /// instructions; the ephemeris' checksum over 2.9 MB: about 12 M cycles). The caller still
 /// reads the file every time, so an edit between runs is parsed afresh, never served stale;
 /// failures are not kept.
-pub struct ParsedOnce<T> {
-    kept: std::sync::Mutex<Vec<Parsed<T>>>,
+/// `C` is the contents as read (`String` for text, `Vec<u8>` for binary files).
+pub struct ParsedOnce<C, T> {
+    kept: std::sync::Mutex<Vec<Parsed<C, T>>>,
 }
 
-/// A kept value: the path it was read from, the bytes, the value.
-type Parsed<T> = (String, Vec<u8>, std::sync::Arc<T>);
+/// A kept value: the path it was read from, the contents, the value.
+type Parsed<C, T> = (String, C, std::sync::Arc<T>);
 
-impl<T> ParsedOnce<T> {
+impl<C: PartialEq, T> ParsedOnce<C, T> {
     /// Values kept (a campaign mixing a few files; GGM05C is 7 MB of text).
     const KEPT: usize = 4;
 
@@ -119,31 +120,31 @@ impl<T> ParsedOnce<T> {
         }
     }
 
-    /// The value parsed from `bytes` read from `name`: the kept one if both match, else
-    /// `parse(&bytes)` (outside the lock, so other threads' runs go on), kept on success.
+    /// The value parsed from `contents` read from `name`: the kept one if both match, else
+    /// `parse(&contents)` (outside the lock, so other threads' runs go on), kept on success.
     pub fn get_or_parse<E>(
         &self,
         name: &str,
-        bytes: Vec<u8>,
-        parse: impl FnOnce(&[u8]) -> Result<T, E>,
+        contents: C,
+        parse: impl FnOnce(&C) -> Result<T, E>,
     ) -> Result<std::sync::Arc<T>, E> {
         // A panic elsewhere while the lock was held leaves the list itself valid.
         let lock = || self.kept.lock().unwrap_or_else(|p| p.into_inner());
-        if let Some((_, _, v)) = lock().iter().find(|(n, b, _)| n == name && *b == bytes) {
+        if let Some((_, _, v)) = lock().iter().find(|(n, c, _)| n == name && *c == contents) {
             return Ok(std::sync::Arc::clone(v));
         }
-        let v = std::sync::Arc::new(parse(&bytes)?);
+        let v = std::sync::Arc::new(parse(&contents)?);
         let mut kept = lock();
         kept.retain(|(n, _, _)| n != name);
         if kept.len() >= Self::KEPT {
             kept.remove(0);
         }
-        kept.push((name.to_string(), bytes, std::sync::Arc::clone(&v)));
+        kept.push((name.to_string(), contents, std::sync::Arc::clone(&v)));
         Ok(v)
     }
 }
 
-impl<T> Default for ParsedOnce<T> {
+impl<C: PartialEq, T> Default for ParsedOnce<C, T> {
     fn default() -> Self {
         Self::new()
     }

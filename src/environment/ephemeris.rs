@@ -183,7 +183,7 @@ impl Ephemeris {
     /// bytes ([`crate::limits::ParsedOnce`]): the file is read on every call and parsed again
     /// when it changed.
     pub fn load_shared(path: impl AsRef<Path>) -> Result<Arc<Ephemeris>, EphemerisError> {
-        static PARSED: ParsedOnce<Ephemeris> = ParsedOnce::new();
+        static PARSED: ParsedOnce<Vec<u8>, Ephemeris> = ParsedOnce::new();
         let (name, bytes) = Self::read(path.as_ref())?;
         PARSED.get_or_parse(&name, bytes, |b| Self::from_bytes(b, &name))
     }

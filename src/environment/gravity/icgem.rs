@@ -120,15 +120,11 @@ impl GravityField {
     /// bytes ([`crate::limits::ParsedOnce`]): the file is read on every call and parsed
     /// again when it changed.
     pub fn from_gfc_file_shared(path: impl AsRef<Path>) -> Result<Arc<GravityField>, GfcError> {
-        static PARSED: ParsedOnce<GravityField> = ParsedOnce::new();
+        static PARSED: ParsedOnce<String, GravityField> = ParsedOnce::new();
         let path = path.as_ref();
         let name = path.display().to_string();
         let text = Self::read_gfc(path)?;
-        PARSED.get_or_parse(&name, text.into_bytes(), |b| {
-            // The bytes are the String's read above.
-            let text = std::str::from_utf8(b).expect("read as UTF-8 text");
-            Self::from_gfc_str(text, &name)
-        })
+        PARSED.get_or_parse(&name, text, |t| Self::from_gfc_str(t, &name))
     }
 
     fn read_gfc(path: &Path) -> Result<String, GfcError> {
