@@ -33,34 +33,29 @@ pub fn floor_f64(x: f64) -> f64 {
     }
 }
 
-/// `x.rem_euclid(m)` for `m > 0`, bit for bit, without the `fmod` call when `x` lies in
-/// `(−m, 2m)`: there the remainder is `x + m`, `x` or `x − m`, the last one exact (Sterbenz),
-/// the first rounded exactly as `rem_euclid` rounds it.
+/// `x.rem_euclid(m)` for `m > 0`, bit for bit, without the `fmod` call when `−m < x < 256m`
+/// (wrapped angles; the MET's solar longitude and sidereal angle: a few hundred radians, tens
+/// of thousands of degrees).
+///
+/// * In `(−m, 2m)` the remainder is `x + m`, `x` or `x − m`, the last one exact (Sterbenz),
+///   the first rounded exactly as `rem_euclid` rounds it.
+/// * In `[2m, 256m)`: `fmod` is exact, and so is this. `m = m_hi + m_lo`, `m_hi` with the low
+///   8 mantissa bits cleared. With `n < 256`, `n·m_hi` (≤ 53 bits) and `n·m_lo` (≤ 16 bits)
+///   are exact; `x − n·m_hi` is a multiple of ulp(x) below 2m in magnitude, so exact (x ≥ 2m
+///   makes ulp(x) ≥ 2 ulp(m)); the last subtraction's exact value `x − n·m` is the remainder
+///   `fmod` returns, representable, so rounding leaves it. The quotient `n = ⌊x/m⌋` from the
+///   rounded division can be one too large, never too small: then the result is negative and
+///   `n − 1` is used.
+/// * Elsewhere (and for NaN) it takes `rem_euclid`.
 #[inline]
-pub fn rem_euclid_near(x: f64, m: f64) -> f64 {
+pub fn rem_euclid_exact(x: f64, m: f64) -> f64 {
     if (0.0..m).contains(&x) {
         x
     } else if (m..2.0 * m).contains(&x) {
         x - m
     } else if x > -m && x < 0.0 {
         x + m
-    } else {
-        x.rem_euclid(m)
-    }
-}
-
-/// `x.rem_euclid(m)` for `m > 0`, bit for bit, without the `fmod` call when `2m ≤ x < 256m`
-/// (the MET's solar longitude and sidereal angle: a few hundred radians, tens of thousands of
-/// degrees). `fmod` is exact, and so is this: `m = m_hi + m_lo`, `m_hi` with the low 8
-/// mantissa bits cleared. With `n < 256`, `n·m_hi` (≤ 53 bits) and `n·m_lo` (≤ 16 bits) are
-/// exact; `x − n·m_hi` is a multiple of ulp(x) below 2m in magnitude, so exact (x ≥ 2m makes
-/// ulp(x) ≥ 2 ulp(m)); the last subtraction's exact value `x − n·m` is the remainder `fmod`
-/// returns, representable, so rounding leaves it. The quotient `n = ⌊x/m⌋` from the rounded
-/// division can be one too large, never too small: then the result is negative and `n − 1` is
-/// used. Outside the range (and for NaN) it takes `rem_euclid`.
-#[inline]
-pub fn rem_euclid_exact(x: f64, m: f64) -> f64 {
-    if x >= 2.0 * m && x < 256.0 * m {
+    } else if x >= 2.0 * m && x < 256.0 * m {
         let m_hi = f64::from_bits(m.to_bits() & !0xFF);
         let m_lo = m - m_hi;
         let reduce = |n: f64| (x - n * m_hi) - n * m_lo;
@@ -79,7 +74,8 @@ pub fn rem_euclid_exact(x: f64, m: f64) -> f64 {
 /// An angle wrapped to (−π, π].
 #[inline]
 pub fn wrap_pi(a: f64) -> f64 {
-    let w = rem_euclid_near(a + std::f64::consts::PI, std::f64::consts::TAU) - std::f64::consts::PI;
+    let w =
+        rem_euclid_exact(a + std::f64::consts::PI, std::f64::consts::TAU) - std::f64::consts::PI;
     // rem_euclid ≥ 0, so only −π itself needs moving (−π + 2π is π exactly).
     if w <= -std::f64::consts::PI {
         w + std::f64::consts::TAU
@@ -335,13 +331,13 @@ mod tests {
             assert_eq!(floor_f64(x).to_bits(), x.floor().to_bits(), "floor {x:e}");
             for m in [tau, 360.0, 1.0] {
                 assert_eq!(
-                    rem_euclid_near(x, m).to_bits(),
+                    rem_euclid_exact(x, m).to_bits(),
                     x.rem_euclid(m).to_bits(),
                     "rem_euclid {x:e} mod {m}"
                 );
             }
         }
-        assert!(floor_f64(f64::NAN).is_nan() && rem_euclid_near(f64::NAN, tau).is_nan());
+        assert!(floor_f64(f64::NAN).is_nan() && rem_euclid_exact(f64::NAN, tau).is_nan());
     }
 
     #[test]
