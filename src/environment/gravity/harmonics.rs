@@ -101,6 +101,9 @@ pub struct SphericalHarmonicGravity {
     order: usize,
     /// Column length of the column-major tables: `degree + 1`.
     nn: usize,
+    /// Columns of the recursion table (`mmax + 1`) and orders of the sums (`order + 1`).
+    n_cols: usize,
+    n_orders: usize,
     /// Column recursion `Ā_nm = a·u·Ā_{n−1,m} − b·Ā_{n−2,m}` (for m < n) as `[a, b]`, at
     /// `m·nn + n` for `m ≤ mmax = min(order + 2, degree)`, the highest order of `Ā` needed
     /// (entries with `n ≤ m` unused).
@@ -186,6 +189,8 @@ impl SphericalHarmonicGravity {
             degree,
             order,
             nn,
+            n_cols: mmax + 1,
+            n_orders: order + 1,
             rec,
             coef,
             diag,
@@ -270,33 +275,20 @@ impl SphericalHarmonicGravity {
     /// Every compiled copy of the kernel that can run here, at `r_m` (tests: they must agree
     /// bit for bit): the general one, the size-specialised one, and each again with AVX2.
     #[cfg(test)]
-    pub(crate) fn every_kernel(
+    pub(crate) fn every_kernel<const GRAD: bool>(
         &mut self,
         r_m: &Vec3,
-        grad: bool,
     ) -> Vec<(&'static str, GravitySample)> {
-        let mut out = if grad {
-            vec![
-                ("general", self.eval::<true, 0>(r_m)),
-                ("sized", self.sized::<true>(r_m)),
-            ]
-        } else {
-            vec![
-                ("general", self.eval::<false, 0>(r_m)),
-                ("sized", self.sized::<false>(r_m)),
-            ]
-        };
+        let mut out = vec![
+            ("general", self.eval::<GRAD, 0>(r_m)),
+            ("sized", self.sized::<GRAD>(r_m)),
+        ];
         #[cfg(target_arch = "x86_64")]
         if avx2_detected() {
             // SAFETY: AVX2 is present.
             unsafe {
-                if grad {
-                    out.push(("general avx2", self.general_avx2::<true>(r_m)));
-                    out.push(("sized avx2", self.sized_avx2::<true>(r_m)));
-                } else {
-                    out.push(("general avx2", self.general_avx2::<false>(r_m)));
-                    out.push(("sized avx2", self.sized_avx2::<false>(r_m)));
-                }
+                out.push(("general avx2", self.general_avx2::<GRAD>(r_m)));
+                out.push(("sized avx2", self.sized_avx2::<GRAD>(r_m)));
             }
         }
         out
@@ -330,7 +322,7 @@ impl SphericalHarmonicGravity {
             let (nn, n_cols, n_orders) = if D > 0 {
                 (D + 1, D + 1, D + 1)
             } else {
-                (self.nn, self.rec.len() / self.nn, self.coef.len() / self.nn)
+                (self.nn, self.n_cols, self.n_orders)
             };
             let (urho, rho2) = (u * rho, rho * rho);
             // Tables cut to their used lengths (constants when D > 0).

@@ -349,7 +349,11 @@ fn every_kernel_copy_is_bit_identical() {
         let mut g = SphericalHarmonicGravity::new(&ggm, d, o).unwrap();
         for r in points() {
             for grad in [false, true] {
-                let all = g.every_kernel(&r, grad);
+                let all = if grad {
+                    g.every_kernel::<true>(&r)
+                } else {
+                    g.every_kernel::<false>(&r)
+                };
                 let (n0, first) = &all[0];
                 for (name, x) in &all[1..] {
                     let bits = |s: &GravitySample| {
