@@ -819,14 +819,7 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
                 out_dir.display()
             );
             // A replay's directory is complete for its one run: reduce over that row alone.
-            let reduced_plan = match run_index {
-                Some(i) => {
-                    let mut one = p.clone();
-                    one.rows.retain(|r| r.run_index == i);
-                    one
-                }
-                None => p.clone(),
-            };
+            let reduced_plan = p.restricted(run_index).map_err(anyhow::Error::msg)?;
             results::reduce(&reduced_plan, &out_dir, &ex).map_err(anyhow::Error::msg)?;
             println!("per-run table: {}", out_dir.join("runs.parquet").display());
             if failed > 0 {
@@ -901,12 +894,7 @@ fn montecarlo(c: McCommand, data: &DataDir) -> Result<()> {
             let median = |v: &[f64]| {
                 let mut v = v.to_vec();
                 v.sort_by(f64::total_cmp);
-                let n = v.len();
-                if n % 2 == 1 {
-                    v[n / 2]
-                } else {
-                    0.5 * (v[n / 2 - 1] + v[n / 2])
-                }
+                sixdof::campaign::stats::percentile_sorted(&v, 0.5)
             };
             let first = median(&rates[0]);
             for (t, r) in threads.iter().zip(&rates) {

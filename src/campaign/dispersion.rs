@@ -302,6 +302,16 @@ impl Plan {
         Ok(rows)
     }
 
+    /// This plan with only the rows [`Self::select_rows`] picks (a replay's own plan).
+    pub fn restricted(&self, only: Option<u64>) -> Result<Plan, String> {
+        Ok(Plan {
+            format: self.format.clone(),
+            campaign: self.campaign.clone(),
+            parameters: self.parameters.clone(),
+            rows: self.select_rows(only)?.into_iter().cloned().collect(),
+        })
+    }
+
     /// Number of samples per run (t = 0 and every output interval up to the stop time).
     pub fn samples_per_run(&self) -> usize {
         samples(self.campaign.stop_time_s, self.campaign.output_interval_s)
