@@ -96,10 +96,7 @@ impl Dist {
                     ));
                 }
                 // Both bounds far in one tail: the interval has no probability in f64.
-                let (pa, pb) = (
-                    norm_cdf((min - mean) / sigma),
-                    norm_cdf((max - mean) / sigma),
-                );
+                let (pa, pb) = truncation_cdfs(mean, sigma, min, max);
                 if pb - pa < 1e-12 {
                     return Err(format!(
                         "{what}: the truncation interval [{min}, {max}] holds only {:.1e} of the probability of Normal({mean}, {sigma})",
@@ -130,10 +127,7 @@ impl Dist {
                 min,
                 max,
             } => {
-                let (pa, pb) = (
-                    norm_cdf((min - mean) / sigma),
-                    norm_cdf((max - mean) / sigma),
-                );
+                let (pa, pb) = truncation_cdfs(mean, sigma, min, max);
                 let u = rng.uniform_open01();
                 let x = mean + sigma * norm_quantile(pa + u * (pb - pa));
                 // The quantile's last-bit rounding must not leave the interval.
@@ -331,6 +325,14 @@ pub fn norm_quantile(p: f64) -> f64 {
     let e = norm_cdf(x) - p;
     let u = e * (2.0 * std::f64::consts::PI).sqrt() * (0.5 * x * x).exp();
     x - u / (1.0 + 0.5 * x * u)
+}
+
+/// The standard normal CDF at a truncated normal's two bounds.
+fn truncation_cdfs(mean: f64, sigma: f64, min: f64, max: f64) -> (f64, f64) {
+    (
+        norm_cdf((min - mean) / sigma),
+        norm_cdf((max - mean) / sigma),
+    )
 }
 
 #[cfg(test)]
