@@ -401,7 +401,8 @@ impl Simulation {
             GravityModelKind::PointMass => (None, None),
             GravityModelKind::SphericalHarmonics => {
                 let path = data.file(&g.field);
-                let field = GravityField::from_gfc_file_shared(&path)
+                // Only the degrees evaluated are read (the tensor's are validated ≤ the field's).
+                let field = GravityField::from_gfc_file_shared(&path, g.degree)
                     .map_err(|e| data_err(e.to_string()))?;
                 // A field of the wrong body would run silently with the wrong radius.
                 let lunar_field = field.radius_m < 3.0e6;

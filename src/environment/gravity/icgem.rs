@@ -102,6 +102,20 @@ fn parse_f64(tok: &str) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
+/// Whether `line` is a `gfc`/`gfct` line of a degree in `(degree_used, max_degree]` with a
+/// valid order, read from its first three fields only.
+fn coefficient_above(line: &str, degree_used: usize, max_degree: usize) -> bool {
+    let mut fields = line.split_ascii_whitespace();
+    if !matches!(fields.next(), Some("gfc" | "gfct")) {
+        return false;
+    }
+    let mut int = || fields.next().and_then(|t| t.parse::<usize>().ok());
+    match (int(), int()) {
+        (Some(n), Some(m)) => n > degree_used && n <= max_degree && m <= n,
+        _ => false,
+    }
+}
+
 impl GravityField {
     /// The embedded GEM-T1 field (see [`GEMT1_GFC`]).
     pub fn gemt1() -> GravityField {
@@ -116,15 +130,24 @@ impl GravityField {
         Self::from_gfc_str(&text, &path.display().to_string())
     }
 
-    /// [`Self::from_gfc_file`], parsed once per process for the same path and the same
-    /// bytes ([`crate::limits::ParsedOnce`]): the file is read on every call and parsed
-    /// again when it changed.
-    pub fn from_gfc_file_shared(path: impl AsRef<Path>) -> Result<Arc<GravityField>, GfcError> {
+    /// The field of a `.gfc` file up to degree `degree_used` (the file's own `max_degree` if
+    /// that is lower), parsed once per process for the same path, degree and bytes
+    /// ([`crate::limits::ParsedOnce`]): the file is read on every call and parsed again when
+    /// it changed. Lines of higher degree are checked for their key, degree and order, but
+    /// their numbers are not read: an 8×8 run of a 360×360 file parses 42 of its
+    /// 65 000 coefficient lines' numbers (the start-up of a case was 195 M instructions, mostly
+    /// this). The result is what [`Self::from_gfc_file`] followed by [`Self::truncated`] gives.
+    pub fn from_gfc_file_shared(
+        path: impl AsRef<Path>,
+        degree_used: usize,
+    ) -> Result<Arc<GravityField>, GfcError> {
         static PARSED: ParsedOnce<String, GravityField> = ParsedOnce::new();
         let path = path.as_ref();
         let name = path.display().to_string();
         let text = Self::read_gfc(path)?;
-        PARSED.get_or_parse(&name, text, |t| Self::from_gfc_str(t, &name))
+        PARSED.get_or_parse(&format!("{name} to degree {degree_used}"), text, |t| {
+            Self::parse_gfc(t, &name, degree_used)
+        })
     }
 
     fn read_gfc(path: &Path) -> Result<String, GfcError> {
@@ -139,6 +162,16 @@ impl GravityField {
 
     /// Parse `.gfc` text; `source_name` is used in error messages and [`GravityField::source`].
     pub fn from_gfc_str(text: &str, source_name: &str) -> Result<GravityField, GfcError> {
+        Self::parse_gfc(text, source_name, usize::MAX)
+    }
+
+    /// [`Self::from_gfc_str`] keeping degrees up to `degree_used` (see
+    /// [`Self::from_gfc_file_shared`]).
+    fn parse_gfc(
+        text: &str,
+        source_name: &str,
+        degree_used: usize,
+    ) -> Result<GravityField, GfcError> {
         let err = |line: usize, message: String| GfcError {
             source_name: source_name.to_string(),
             line,
@@ -255,6 +288,12 @@ impl GravityField {
         // take the cheaper ASCII splitter; the tokens are the same.
         let mut toks: Vec<&str> = Vec::with_capacity(8);
         for (ln, raw) in lines {
+            // A coefficient line above the degree used is skipped after its first three fields
+            // (any line this does not recognise takes the full path below, which checks it).
+            if degree_used < max_degree && coefficient_above(raw, degree_used, max_degree) {
+                last_data_line = ln;
+                continue;
+            }
             toks.clear();
             if raw.bytes().all(|b| b.is_ascii() && b != 0x0B) {
                 toks.extend(raw.split_ascii_whitespace());
@@ -379,6 +418,7 @@ impl GravityField {
         }
         // Every coefficient of degrees 2..=max_degree must be there: a missing C̄20 or a file
         // cut after its header would otherwise be a different field, silently.
+        let max_degree = max_degree.min(degree_used);
         let present = unique.iter().filter(|e| e.n >= 2).count();
         // (N+1)(N+2)/2 − 3 terms of degrees 2..=N, in u128: any header value is representable.
         let big_n = max_degree as u128;
@@ -402,7 +442,7 @@ impl GravityField {
             return Err(err(
                 last_data_line.max(head_line),
                 format!(
-                    "incomplete field: {present} of the {expected} coefficients of degrees 2..{max_degree} (max_degree) are given, the first missing is ({n},{m}) (truncated file?)"
+                    "incomplete field: {present} of the {expected} coefficients of degrees 2..{max_degree} are given, the first missing is ({n},{m}) (truncated file?)"
                 ),
             ));
         }
@@ -716,31 +756,81 @@ gfc     4    3    0.990856766672D-06 -0.200956723567D-06  1.0D-12 1.0D-12
             t
         };
         std::fs::write(&path, body("-4.84e-4")).unwrap();
-        let a = GravityField::from_gfc_file_shared(&path).unwrap();
-        let b = GravityField::from_gfc_file_shared(&path).unwrap();
+        let a = GravityField::from_gfc_file_shared(&path, 3).unwrap();
+        let b = GravityField::from_gfc_file_shared(&path, 3).unwrap();
         assert!(Arc::ptr_eq(&a, &b), "same bytes: one parse");
         assert_eq!(*a, GravityField::from_gfc_file(&path).unwrap());
         // Same length, one digit changed: parsed again, the new value.
         std::fs::write(&path, body("-4.85e-4")).unwrap();
-        let c = GravityField::from_gfc_file_shared(&path).unwrap();
+        let c = GravityField::from_gfc_file_shared(&path, 3).unwrap();
         assert!(!Arc::ptr_eq(&a, &c));
         assert_eq!(c.c[2][0], -4.85e-4);
         // A broken file is refused every time, and the fixed file loads again afterwards.
         std::fs::write(&path, body("x")).unwrap();
         for _ in 0..2 {
-            let e = GravityField::from_gfc_file_shared(&path).unwrap_err();
+            let e = GravityField::from_gfc_file_shared(&path, 3).unwrap_err();
             assert!(e.to_string().contains("bad number `x`"), "{e}");
         }
         std::fs::write(&path, body("-4.85e-4")).unwrap();
         assert_eq!(
-            GravityField::from_gfc_file_shared(&path).unwrap().c[2][0],
+            GravityField::from_gfc_file_shared(&path, 3).unwrap().c[2][0],
             -4.85e-4
         );
         // The same bytes under another path are that path's own field (its `source`).
         let other = dir.join("g.gfc");
         std::fs::write(&other, body("-4.85e-4")).unwrap();
-        let d = GravityField::from_gfc_file_shared(&other).unwrap();
+        let d = GravityField::from_gfc_file_shared(&other, 3).unwrap();
         assert_eq!(d.source, other.display().to_string());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Reading to a degree gives the full field truncated there, for the shipped GGM05C at the
+    /// degrees the cases use, and above the file's own degree the whole field; lines above the
+    /// degree are still checked for their structure, and what is read is checked as before.
+    #[test]
+    fn shared_loader_to_a_degree_is_the_truncated_field() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/earth_GGM05C.gfc");
+        let full = GravityField::from_gfc_file(path).unwrap();
+        for degree in [0, 2, 4, 8, 70] {
+            let part = GravityField::from_gfc_file_shared(path, degree).unwrap();
+            assert_eq!(*part, full.truncated(degree), "degree {degree}");
+        }
+        assert_eq!(
+            *GravityField::from_gfc_file_shared(path, 400).unwrap(),
+            full
+        );
+
+        let dir = std::env::temp_dir().join(format!("sixdof-gfc-degree-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("f.gfc");
+        let mut t = format!("{HEAD}end_of_head\ngfc 0 0 1.0 0.0\n");
+        for (n, m) in [(2, 0), (2, 1), (2, 2), (3, 0), (3, 1), (3, 2), (3, 3)] {
+            let s = if m == 0 { 0.0 } else { 3.0e-7 };
+            t += &format!("gfc {n} {m} 2.0e-6 {s:e}\n");
+        }
+        // A bad number above the degree read is not looked at; a bad order or degree is.
+        std::fs::write(&file, t.replace("gfc 3 1 2.0e-6", "gfc 3 1 x")).unwrap();
+        assert_eq!(
+            GravityField::from_gfc_file_shared(&file, 2)
+                .unwrap()
+                .max_degree,
+            2
+        );
+        let e = GravityField::from_gfc_file_shared(&file, 3).unwrap_err();
+        assert!(e.to_string().contains("bad number `x`"), "{e}");
+        std::fs::write(&file, t.replace("gfc 3 1 2.0e-6", "gfc 3 4 2.0e-6")).unwrap();
+        let e = GravityField::from_gfc_file_shared(&file, 2).unwrap_err();
+        assert!(e.to_string().contains("order 4 exceeds degree 3"), "{e}");
+        std::fs::write(&file, t.replace("gfc 3 1 2.0e-6", "gfc 4 1 2.0e-6")).unwrap();
+        let e = GravityField::from_gfc_file_shared(&file, 2).unwrap_err();
+        assert!(
+            e.to_string().contains("degree 4 exceeds max_degree 3"),
+            "{e}"
+        );
+        // A missing coefficient of a degree read is refused.
+        std::fs::write(&file, t.replace("gfc 2 1 2.0e-6 3e-7\n", "")).unwrap();
+        let e = GravityField::from_gfc_file_shared(&file, 2).unwrap_err();
+        assert!(e.to_string().contains("the first missing is (2,1)"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
