@@ -92,6 +92,12 @@ const N_LANES_ACC: usize = 6;
 /// column (fixed `m`, recursion in `n`) into a column-major table; then, for each order `m`,
 /// the degree sums `Σ_n ρⁿ Ā_{n,m+k} × (weighted C̄_nm, S̄_nm)` are accumulated and combined
 /// once with `r_m + i·i_m = (s + i t)^m` (and `m − 1`, `m − 2` for the derivatives).
+///
+/// The acceleration of a square 4×4 or 8×8 field on an AVX2 CPU has its own kernel with the
+/// same operations in the same order per value, regrouped: row by row in `n`, four orders `m`
+/// to a register, each row's recursion feeding the degree sums directly (no table); the
+/// per-order products with `(s + i t)^m` are formed four orders at a time and then summed
+/// over `m` in order ([`Self::rows_avx2`]).
 #[derive(Debug, Clone)]
 pub struct SphericalHarmonicGravity {
     name: String,
@@ -117,6 +123,27 @@ pub struct SphericalHarmonicGravity {
     p: Vec<f64>,
     /// Run the copy of the kernel compiled for AVX2 (detected once, at construction).
     avx2: bool,
+    /// Tables of the row-major AVX2 acceleration kernel ([`RowChunk`] at `c·nn + n` for the
+    /// orders `4c ≤ m < 4c + 4`, `c ≤ degree / 4`): square fields of degree 4 or 8 only
+    /// (empty otherwise).
+    #[cfg(target_arch = "x86_64")]
+    rows: Vec<RowChunk>,
+}
+
+/// One row `n` of the row-major kernel's tables for four consecutive orders
+/// `m = 4c .. 4c + 3` (lane `l` is order `4c + l`), copied from the column-major `rec` and
+/// `coef` so that every value is the same.
+#[cfg(target_arch = "x86_64")]
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(32))]
+struct RowChunk {
+    /// Recursion factors `a`, `b` of `Ā_nm` (zero for `m ≥ n`).
+    a: [f64; 4],
+    b: [f64; 4],
+    /// `C̄`, `S̄`, `(n + 1) C̄`, `(n + 1) S̄` of order `m`, then `α_nm C̄`, `α_nm S̄` moved one
+    /// lane up (lane `l` holds order `4c + l − 1`): they multiply `ρⁿ Ā_{n,m+1}`, which is
+    /// then the same lane. Zero for `n < max(m, 2)`.
+    k: [[f64; 4]; 6],
 }
 
 impl SphericalHarmonicGravity {
@@ -182,6 +209,28 @@ impl SphericalHarmonicGravity {
                 }
             }
         }
+        #[cfg(target_arch = "x86_64")]
+        let rows = if degree == order && (degree == 4 || degree == 8) {
+            let mut rows = vec![RowChunk::default(); (degree / 4 + 1) * nn];
+            for (i, row) in rows.iter_mut().enumerate() {
+                let (c, n) = (i / nn, i % nn);
+                for l in 0..4 {
+                    let m = 4 * c + l;
+                    if m < n {
+                        [row.a[l], row.b[l]] = rec[m * nn + n];
+                    }
+                    if m <= degree {
+                        (0..4).for_each(|j| row.k[j][l] = coef[m * nn + n][j]);
+                    }
+                    if (1..=degree + 1).contains(&m) {
+                        (4..6).for_each(|j| row.k[j][l] = coef[(m - 1) * nn + n][j]);
+                    }
+                }
+            }
+            rows
+        } else {
+            Vec::new()
+        };
         Ok(Self {
             name: field.name.clone(),
             gm: field.gm_m3_s2,
@@ -196,6 +245,8 @@ impl SphericalHarmonicGravity {
             diag,
             p: vec![0.0; (mmax + 3) * nn],
             avx2: avx2_detected(),
+            #[cfg(target_arch = "x86_64")]
+            rows,
         })
     }
 
@@ -241,7 +292,8 @@ impl SphericalHarmonicGravity {
     /// the cases use get a copy compiled for their degree (every loop bound a constant, so the
     /// loops unroll and the table indexing needs no checks); any other size runs the general
     /// one. On x86-64 with AVX2 the same source is compiled a second time with AVX2 enabled, so
-    /// the coefficient lanes go four to a register instead of two. Every copy is the same IEEE
+    /// the coefficient lanes go four to a register instead of two; there the acceleration of
+    /// a square 4×4 or 8×8 field runs the row-major kernel instead. Every copy is the same IEEE
     /// operations in the same order (no FMA: Rust never fuses a multiply and an add on its
     /// own), so the results are bit-identical whichever runs (tested).
     #[inline]
@@ -249,7 +301,16 @@ impl SphericalHarmonicGravity {
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: AVX2 was detected on this CPU when the evaluator was built.
-            return unsafe { self.sized_avx2::<GRAD>(r_m) };
+            unsafe {
+                if !GRAD && !self.rows.is_empty() {
+                    match self.degree {
+                        4 => return self.rows_avx2::<4>(r_m),
+                        8 => return self.rows_avx2::<8>(r_m),
+                        _ => {}
+                    }
+                }
+                return self.sized_avx2::<GRAD>(r_m);
+            }
         }
         self.sized::<GRAD>(r_m)
     }
@@ -289,6 +350,13 @@ impl SphericalHarmonicGravity {
             unsafe {
                 out.push(("general avx2", self.general_avx2::<GRAD>(r_m)));
                 out.push(("sized avx2", self.sized_avx2::<GRAD>(r_m)));
+                if !GRAD && !self.rows.is_empty() {
+                    let rows = match self.degree {
+                        4 => self.rows_avx2::<4>(r_m),
+                        _ => self.rows_avx2::<8>(r_m),
+                    };
+                    out.push(("rows avx2", rows));
+                }
             }
         }
         out
@@ -298,6 +366,66 @@ impl SphericalHarmonicGravity {
     #[target_feature(enable = "avx2")]
     unsafe fn general_avx2<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
         self.eval::<GRAD, 0>(r_m)
+    }
+
+    /// The acceleration (and potential) of a square field of degree `D` = 4 or 8 with AVX2,
+    /// row by row with the orders in the lanes (the caller checked `D` and built `rows`).
+    ///
+    /// The same IEEE operations in the same order as [`Self::eval`] for every value: the
+    /// recursion of `ρⁿ Ā_nm` is the column recursion's formula for each `(n, m)`, four orders
+    /// at a time (the lanes `m ≥ n` are replaced: the sectoral value at `m = n`, zero above,
+    /// as in the column-major table; at `m = n − 1` the `b` term is `0 · ρ² · 0` in both); each
+    /// degree sum still runs over `n` ascending from zero, now one lane of a vector. A term the
+    /// column kernel does not add (`n < m`, or rows before a group's first order) is
+    /// `0 · 0 = +0`, and adding `±0` to a sum that starts at `+0.0` changes no bit (such a sum
+    /// is never `−0`). The per-order products with `(s + i t)^m` are formed four orders at a
+    /// time, then summed over `m` ascending, as before.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn rows_avx2<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
+        use std::arch::x86_64::_mm256_set1_pd;
+        let r2 = r_m.norm_squared();
+        let r = r2.sqrt();
+        let sh = r_m / r;
+        let (s, t, u) = (sh.x, sh.y, sh.z);
+        let rho = self.radius / r;
+        let (urho, rho2) = (u * rho, rho * rho);
+
+        // (s + i t)^m at index m + 1 (index 0 is m = −1: zero), zero past m = D.
+        let (mut re, mut im) = ([0.0f64; 13], [0.0f64; 13]);
+        let (mut x, mut y) = (1.0, 0.0);
+        // Exclusive ranges here: an inclusive one's iterator keeps LLVM from unrolling.
+        for m in 0..D + 1 {
+            (re[m + 1], im[m + 1]) = (x, y);
+            (x, y) = (s * x - t * y, s * y + t * x);
+        }
+
+        // Per order (lane m; the α sum's lane m + 1): the terms of s0, s0p, sg[0..3].
+        let mut terms = [[0.0f64; 12]; 5];
+        let rows = lanes::Rows {
+            tab: &self.rows[..(D / 4 + 1) * (D + 1)],
+            diag: &self.diag[..D + 1],
+            rho,
+            urho: _mm256_set1_pd(urho),
+            rho2: _mm256_set1_pd(rho2),
+        };
+        let mut sect = 1.0f64;
+        lanes::group::<D, 0>(&rows, &mut sect, &re, &im, &mut terms);
+        lanes::group::<D, 1>(&rows, &mut sect, &re, &im, &mut terms);
+        if D >= 8 {
+            lanes::group::<D, 2>(&rows, &mut sect, &re, &im, &mut terms);
+        }
+
+        let (mut s0, mut s0p) = (0.0, 0.0);
+        let mut sg = [0.0f64; 3];
+        for m in 0..D + 1 {
+            s0 += terms[0][m];
+            s0p += terms[1][m];
+            sg[0] += terms[2][m];
+            sg[1] += terms[3][m];
+            sg[2] += terms[4][m + 1];
+        }
+        self.sample(r, r2, &sh, s0, s0p, sg, None)
     }
 
     /// `D > 0`: the kernel for degree = order = `D` (the caller checked); `D = 0`: any size.
@@ -403,6 +531,24 @@ impl SphericalHarmonicGravity {
             }
         }
 
+        let grad = GRAD.then_some((s0pp, sg2, shh));
+        self.sample(r, r2, &sh, s0, s0p, sg, grad)
+    }
+
+    /// The sample from the degree sums (every kernel ends here): `grad` carries
+    /// `Σ (n+1)(n+2) ρⁿ F_n`, `Σ (n+2) ρⁿ G_n` and `Σ ρⁿ H_n` when the gradient is wanted.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn sample(
+        &self,
+        r: f64,
+        r2: f64,
+        sh: &Vec3,
+        s0: f64,
+        s0p: f64,
+        sg: [f64; 3],
+        grad: Option<(f64, [f64; 3], [f64; 5])>,
+    ) -> GravitySample {
         let gm = self.gm;
         let k_pot = gm / r;
         let k_acc = gm / r2;
@@ -412,24 +558,25 @@ impl SphericalHarmonicGravity {
         let acc_c = -k_acc * sh;
         let pot_ns = k_pot * s0;
 
-        let (gradient, gradient_nonspherical) = if GRAD {
-            let k_grad = k_acc / r;
-            let ss = sh * sh.transpose();
-            let p = Mat3::identity() - ss;
-            let sg2v = Vec3::new(sg2[0], sg2[1], sg2[2]);
-            let t2 = sg2v - sh * sh.dot(&sg2v);
-            let hm = Mat3::new(
-                shh[0], shh[1], shh[2], //
-                shh[1], -shh[0], shh[3], //
-                shh[2], shh[3], shh[4],
-            );
-            let st2 = sh * t2.transpose();
-            let g_ns = k_grad
-                * (s0pp * ss - (s0p + sh.dot(&sgv)) * p - (st2 + st2.transpose()) + p * hm * p);
-            let g_c = k_grad * (3.0 * ss - Mat3::identity());
-            (Some(g_c + g_ns), Some(g_ns))
-        } else {
-            (None, None)
+        let (gradient, gradient_nonspherical) = match grad {
+            Some((s0pp, sg2, shh)) => {
+                let k_grad = k_acc / r;
+                let ss = sh * sh.transpose();
+                let p = Mat3::identity() - ss;
+                let sg2v = Vec3::new(sg2[0], sg2[1], sg2[2]);
+                let t2 = sg2v - sh * sh.dot(&sg2v);
+                let hm = Mat3::new(
+                    shh[0], shh[1], shh[2], //
+                    shh[1], -shh[0], shh[3], //
+                    shh[2], shh[3], shh[4],
+                );
+                let st2 = sh * t2.transpose();
+                let g_ns = k_grad
+                    * (s0pp * ss - (s0p + sh.dot(&sgv)) * p - (st2 + st2.transpose()) + p * hm * p);
+                let g_c = k_grad * (3.0 * ss - Mat3::identity());
+                (Some(g_c + g_ns), Some(g_ns))
+            }
+            None => (None, None),
         };
 
         GravitySample {
@@ -440,6 +587,131 @@ impl SphericalHarmonicGravity {
             gradient,
             gradient_nonspherical,
         }
+    }
+}
+
+/// The row-major kernel's steps ([`SphericalHarmonicGravity::rows_avx2`]): always inlined
+/// into it, so they run with AVX2 and, every row and lane index a constant there, unrolled.
+#[cfg(target_arch = "x86_64")]
+mod lanes {
+    use std::arch::x86_64::*;
+
+    use super::RowChunk;
+
+    /// What every row reads: the tables, the sectoral factors, `ρ`, `uρ` and `ρ²`.
+    pub(super) struct Rows<'a> {
+        pub tab: &'a [RowChunk],
+        pub diag: &'a [f64],
+        pub rho: f64,
+        pub urho: __m256d,
+        pub rho2: __m256d,
+    }
+
+    /// One group of four orders going down the rows: `ρⁿ Ā_nm` of rows `n − 1`, `n − 2` and
+    /// the six degree sums.
+    struct Group {
+        p1: __m256d,
+        p2: __m256d,
+        acc: [__m256d; 6],
+    }
+
+    /// Orders `4C .. 4C + 3` of a degree-`D` field: rows `4C ..= D` (the lanes are zero
+    /// before), continuing the sectoral chain `sect` through rows `4C .. 4C + 3`; then the
+    /// per-order terms into `terms[..][4C .. 4C + 4]` (`re`, `im`: `(s + i t)^m` at `m + 1`).
+    ///
+    /// # Safety
+    /// AVX2 present (the caller is compiled with it).
+    #[inline(always)]
+    pub(super) unsafe fn group<const D: usize, const C: usize>(
+        rows: &Rows,
+        sect: &mut f64,
+        re: &[f64; 13],
+        im: &[f64; 13],
+        terms: &mut [[f64; 12]; 5],
+    ) {
+        let base = 4 * C;
+        let tab = &rows.tab[C * (D + 1)..(C + 1) * (D + 1)];
+        let zero = _mm256_setzero_pd();
+        let mut g = Group {
+            p1: zero,
+            p2: zero,
+            acc: [zero; 6],
+        };
+        row::<0>(rows, &tab[base], base, sect, &mut g);
+        if base < D {
+            row::<1>(rows, &tab[base + 1], base + 1, sect, &mut g);
+        }
+        if base + 1 < D {
+            row::<2>(rows, &tab[base + 2], base + 2, sect, &mut g);
+        }
+        if base + 2 < D {
+            row::<3>(rows, &tab[base + 3], base + 3, sect, &mut g);
+        }
+        for (n, t) in tab.iter().enumerate().skip(base + 4) {
+            row::<4>(rows, t, n, sect, &mut g);
+        }
+
+        let at = |a: &[f64; 13], i: usize| _mm256_loadu_pd(a[i..i + 4].as_ptr());
+        let (rm, imm) = (at(re, base + 1), at(im, base + 1));
+        let (rm1, im1) = (at(re, base), at(im, base));
+        let mf = _mm256_set_pd(
+            (base + 3) as f64,
+            (base + 2) as f64,
+            (base + 1) as f64,
+            base as f64,
+        );
+        // C-type (C r + S i) and S-type (S r − C i) combinations.
+        let cr = |xc, xs, r, i| _mm256_add_pd(_mm256_mul_pd(xc, r), _mm256_mul_pd(xs, i));
+        let si = |xc, xs, r, i| _mm256_sub_pd(_mm256_mul_pd(xs, r), _mm256_mul_pd(xc, i));
+        let acc = &g.acc;
+        let out = [
+            cr(acc[0], acc[1], rm, imm),
+            cr(acc[2], acc[3], rm, imm),
+            _mm256_mul_pd(mf, cr(acc[0], acc[1], rm1, im1)),
+            _mm256_mul_pd(mf, si(acc[0], acc[1], rm1, im1)),
+            // Lane l is order base + l − 1, whose (s + i t)^m is at index base + l.
+            cr(acc[4], acc[5], rm1, im1),
+        ];
+        for (t, v) in terms.iter_mut().zip(out) {
+            _mm256_storeu_pd(t[base..base + 4].as_mut_ptr(), v);
+        }
+    }
+
+    /// Row `n` of a group, the `J`-th of it (`J = 4`: any later row): the recursion, with the
+    /// sectoral value in lane `J` and zeros above it for `J < 4`, then the degree sums from
+    /// `n = 2`.
+    #[inline(always)]
+    unsafe fn row<const J: usize>(
+        rows: &Rows,
+        t: &RowChunk,
+        n: usize,
+        sect: &mut f64,
+        g: &mut Group,
+    ) {
+        let ld = |a: &[f64; 4]| _mm256_load_pd(a.as_ptr());
+        if J < 4 && n > 0 {
+            *sect *= rows.diag[n] * rows.rho;
+        }
+        let p = if J == 0 {
+            _mm256_set_pd(0.0, 0.0, 0.0, *sect)
+        } else {
+            let v = _mm256_sub_pd(
+                _mm256_mul_pd(_mm256_mul_pd(ld(&t.a), rows.urho), g.p1),
+                _mm256_mul_pd(_mm256_mul_pd(ld(&t.b), rows.rho2), g.p2),
+            );
+            match J {
+                1 => _mm256_blend_pd::<0b1110>(v, _mm256_set_pd(0.0, 0.0, *sect, 0.0)),
+                2 => _mm256_blend_pd::<0b1100>(v, _mm256_set_pd(0.0, *sect, 0.0, 0.0)),
+                3 => _mm256_blend_pd::<0b1000>(v, _mm256_set1_pd(*sect)),
+                _ => v,
+            }
+        };
+        if n >= 2 {
+            for (a, k) in g.acc.iter_mut().zip(&t.k) {
+                *a = _mm256_add_pd(*a, _mm256_mul_pd(p, ld(k)));
+            }
+        }
+        (g.p2, g.p1) = (g.p1, p);
     }
 }
 

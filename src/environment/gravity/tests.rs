@@ -378,3 +378,74 @@ fn every_kernel_copy_is_bit_identical() {
     // Two copies without AVX2, four with: at least the general/sized pair everywhere.
     assert!(checked >= 5 * points().len() * 2, "{checked} comparisons");
 }
+
+/// The row-major AVX2 acceleration kernel against the general one, bit for bit, with the
+/// fields it runs in the cases (GGM05C 4×4 and 8×8, GRAIL 8×8): pseudo-random directions over
+/// the sphere and close to the poles, the axes and the equator (signed zeros included), at
+/// radii from the reference radius out to 20 of them.
+#[test]
+fn row_kernel_is_bit_identical_to_general() {
+    if !cfg!(target_arch = "x86_64") || !std::arch::is_x86_feature_detected!("avx2") {
+        return;
+    }
+    let load = |f: &str| {
+        GravityField::from_gfc_file(format!("{}/data/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap()
+    };
+    let (ggm, grail) = (load("earth_GGM05C.gfc"), load("moon_GRAIL150.gfc"));
+    // Directions: the axes and the equator with both zero signs, then xorshift-random ones
+    // (half of them with |u| within 1e-6 .. 1e-12 of 1).
+    let mut dirs = vec![
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(0.0, 0.0, -1.0),
+        Vec3::new(-0.0, 0.0, 1.0),
+        Vec3::new(1.0, 0.0, 0.0),
+        Vec3::new(-1.0, -0.0, 0.0),
+        Vec3::new(0.0, 1.0, -0.0),
+        Vec3::new(0.6, -0.8, 0.0),
+        Vec3::new(-0.6, 0.8, -0.0),
+    ];
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = move || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for i in 0..400 {
+        let lon = 2.0 * std::f64::consts::PI * uniform();
+        let u = if i % 2 == 0 {
+            2.0 * uniform() - 1.0
+        } else {
+            let eps = 10f64.powf(-6.0 - 6.0 * uniform());
+            if uniform() < 0.5 {
+                1.0 - eps
+            } else {
+                eps - 1.0
+            }
+        };
+        let c = (1.0 - u * u).sqrt();
+        dirs.push(Vec3::new(c * lon.cos(), c * lon.sin(), u));
+    }
+    let mut checked = 0;
+    for (field, d) in [(&ggm, 4), (&ggm, 8), (&grail, 8)] {
+        let mut g = SphericalHarmonicGravity::new(field, d, d).unwrap();
+        for k in [1.0, 1.0005, 1.05, 1.3, 2.0, 6.6, 20.0] {
+            for dir in &dirs {
+                let r = (k * field.radius_m) * dir;
+                let all = g.every_kernel::<false>(&r);
+                let (_, general) = &all[0];
+                let (name, rows) = all.last().unwrap();
+                assert_eq!(*name, "rows avx2");
+                let bits = |s: &GravitySample| {
+                    let mut v = vec![s.potential.to_bits(), s.potential_nonspherical.to_bits()];
+                    v.extend(s.acceleration.iter().map(|x| x.to_bits()));
+                    v.extend(s.acceleration_nonspherical.iter().map(|x| x.to_bits()));
+                    v
+                };
+                assert_eq!(bits(general), bits(rows), "{} {d}x{d} at {r:?}", field.name);
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 3 * 7 * 408);
+}
