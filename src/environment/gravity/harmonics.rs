@@ -97,7 +97,7 @@ const N_LANES_ACC: usize = 6;
 /// same operations in the same order per value, regrouped: row by row in `n`, four orders `m`
 /// to a register, each row's recursion feeding the degree sums directly (no table); the
 /// per-order products with `(s + i t)^m` are formed four orders at a time and then summed
-/// over `m` in order ([`Self::rows_avx2`]).
+/// over `m` in order ([`Self::rows`]).
 #[derive(Debug, Clone)]
 pub struct SphericalHarmonicGravity {
     name: String,
@@ -275,6 +275,15 @@ impl SphericalHarmonicGravity {
 
     /// Total acceleration (m/s², Earth-fixed) at the Earth-fixed position `r_m`.
     pub fn acceleration(&mut self, r_m: &Vec3) -> Vec3 {
+        // The row-major kernel has a copy that returns the acceleration alone (nothing else
+        // computed or stored).
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: `rows_degree` is non-zero only with AVX2 detected.
+        match self.rows_degree() {
+            4 => return unsafe { self.rows_acceleration_avx2::<4>(r_m) },
+            8 => return unsafe { self.rows_acceleration_avx2::<8>(r_m) },
+            _ => {}
+        }
         self.dispatch::<false>(r_m).acceleration
     }
 
@@ -302,8 +311,8 @@ impl SphericalHarmonicGravity {
         if self.avx2 {
             // SAFETY: AVX2 was detected on this CPU when the evaluator was built.
             unsafe {
-                if !GRAD && !self.rows.is_empty() {
-                    match self.degree {
+                if !GRAD {
+                    match self.rows_degree() {
                         4 => return self.rows_avx2::<4>(r_m),
                         8 => return self.rows_avx2::<8>(r_m),
                         _ => {}
@@ -313,6 +322,17 @@ impl SphericalHarmonicGravity {
             }
         }
         self.sized::<GRAD>(r_m)
+    }
+
+    /// The degree of the row-major kernel when it serves this evaluator's acceleration (AVX2,
+    /// square 4×4 or 8×8), else 0.
+    #[cfg(target_arch = "x86_64")]
+    fn rows_degree(&self) -> usize {
+        if self.avx2 && !self.rows.is_empty() {
+            self.degree
+        } else {
+            0
+        }
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -368,7 +388,7 @@ impl SphericalHarmonicGravity {
         self.eval::<GRAD, 0>(r_m)
     }
 
-    /// The acceleration (and potential) of a square field of degree `D` = 4 or 8 with AVX2,
+    /// The acceleration and potential of a square field of degree `D` = 4 or 8 with AVX2,
     /// row by row with the orders in the lanes (the caller checked `D` and built `rows`).
     ///
     /// The same IEEE operations in the same order as [`Self::eval`] for every value: the
@@ -380,10 +400,13 @@ impl SphericalHarmonicGravity {
     /// `0 · 0 = +0`, and adding `±0` to a sum that starts at `+0.0` changes no bit (such a sum
     /// is never `−0`). The per-order products with `(s + i t)^m` are formed four orders at a
     /// time, then summed over `m` ascending, as before.
+    ///
+    /// # Safety
+    /// AVX2 present (the callers are compiled with it).
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn rows_avx2<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
-        use std::arch::x86_64::_mm256_set1_pd;
+    #[inline(always)]
+    unsafe fn rows<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
+        use std::arch::x86_64::{_mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd};
         let r2 = r_m.norm_squared();
         let r = r2.sqrt();
         let sh = r_m / r;
@@ -400,8 +423,10 @@ impl SphericalHarmonicGravity {
             (x, y) = (s * x - t * y, s * y + t * x);
         }
 
-        // Per order (lane m; the α sum's lane m + 1): the terms of s0, s0p, sg[0..3].
-        let mut terms = [[0.0f64; 12]; 5];
+        // The degree ≥ 2 sums: [s0, s0p, sg[0], sg[1]] in one register, and the terms of
+        // sg[2] per order m (at m + 1).
+        let mut sums = _mm256_setzero_pd();
+        let mut alpha_terms = [0.0f64; 12];
         let rows = lanes::Rows {
             tab: &self.rows[..(D / 4 + 1) * (D + 1)],
             diag: &self.diag[..D + 1],
@@ -410,22 +435,31 @@ impl SphericalHarmonicGravity {
             rho2: _mm256_set1_pd(rho2),
         };
         let mut sect = 1.0f64;
-        lanes::group::<D, 0>(&rows, &mut sect, &re, &im, &mut terms);
-        lanes::group::<D, 1>(&rows, &mut sect, &re, &im, &mut terms);
+        lanes::group::<D, 0>(&rows, &mut sect, &re, &im, &mut sums, &mut alpha_terms);
+        lanes::group::<D, 1>(&rows, &mut sect, &re, &im, &mut sums, &mut alpha_terms);
         if D >= 8 {
-            lanes::group::<D, 2>(&rows, &mut sect, &re, &im, &mut terms);
+            lanes::group::<D, 2>(&rows, &mut sect, &re, &im, &mut sums, &mut alpha_terms);
         }
 
-        let (mut s0, mut s0p) = (0.0, 0.0);
-        let mut sg = [0.0f64; 3];
+        let mut s = [0.0f64; 4];
+        _mm256_storeu_pd(s.as_mut_ptr(), sums);
+        let mut sg2 = 0.0;
         for m in 0..D + 1 {
-            s0 += terms[0][m];
-            s0p += terms[1][m];
-            sg[0] += terms[2][m];
-            sg[1] += terms[3][m];
-            sg[2] += terms[4][m + 1];
+            sg2 += alpha_terms[m + 1];
         }
-        self.sample(r, r2, &sh, s0, s0p, sg, None)
+        self.sample(r, r2, &sh, s[0], s[1], [s[2], s[3], sg2], None)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn rows_avx2<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
+        self.rows::<D>(r_m)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    unsafe fn rows_acceleration_avx2<const D: usize>(&self, r_m: &Vec3) -> Vec3 {
+        self.rows::<D>(r_m).acceleration
     }
 
     /// `D > 0`: the kernel for degree = order = `D` (the caller checked); `D = 0`: any size.
@@ -590,7 +624,7 @@ impl SphericalHarmonicGravity {
     }
 }
 
-/// The row-major kernel's steps ([`SphericalHarmonicGravity::rows_avx2`]): always inlined
+/// The row-major kernel's steps ([`SphericalHarmonicGravity::rows`]): always inlined
 /// into it, so they run with AVX2 and, every row and lane index a constant there, unrolled.
 #[cfg(target_arch = "x86_64")]
 mod lanes {
@@ -617,7 +651,8 @@ mod lanes {
 
     /// Orders `4C .. 4C + 3` of a degree-`D` field: rows `4C ..= D` (the lanes are zero
     /// before), continuing the sectoral chain `sect` through rows `4C .. 4C + 3`; then the
-    /// per-order terms into `terms[..][4C .. 4C + 4]` (`re`, `im`: `(s + i t)^m` at `m + 1`).
+    /// per-order terms (`re`, `im`: `(s + i t)^m` at `m + 1`), added in order into `sums` or,
+    /// for `sg[2]`, stored into `alpha_terms[4C .. 4C + 4]`.
     ///
     /// # Safety
     /// AVX2 present (the caller is compiled with it).
@@ -627,7 +662,8 @@ mod lanes {
         sect: &mut f64,
         re: &[f64; 13],
         im: &[f64; 13],
-        terms: &mut [[f64; 12]; 5],
+        sums: &mut __m256d,
+        alpha_terms: &mut [f64; 12],
     ) {
         let base = 4 * C;
         let tab = &rows.tab[C * (D + 1)..(C + 1) * (D + 1)];
@@ -672,9 +708,23 @@ mod lanes {
             // Lane l is order base + l − 1, whose (s + i t)^m is at index base + l.
             cr(acc[4], acc[5], rm1, im1),
         ];
-        for (t, v) in terms.iter_mut().zip(out) {
-            _mm256_storeu_pd(t[base..base + 4].as_mut_ptr(), v);
+        let [t0, t1, t2, t3, t4] = out;
+        // [s0, s0p, sg0, sg1] take the terms of orders base, base + 1, … in turn: the columns
+        // of the 4 × 4 transpose of (t0, t1, t2, t3).
+        let (a, b) = (_mm256_unpacklo_pd(t0, t1), _mm256_unpackhi_pd(t0, t1));
+        let (c, d) = (_mm256_unpacklo_pd(t2, t3), _mm256_unpackhi_pd(t2, t3));
+        let cols = [
+            _mm256_permute2f128_pd::<0x20>(a, c),
+            _mm256_permute2f128_pd::<0x20>(b, d),
+            _mm256_permute2f128_pd::<0x31>(a, c),
+            _mm256_permute2f128_pd::<0x31>(b, d),
+        ];
+        for (l, col) in cols.into_iter().enumerate() {
+            if base + l <= D {
+                *sums = _mm256_add_pd(*sums, col);
+            }
         }
+        _mm256_storeu_pd(alpha_terms[base..base + 4].as_mut_ptr(), t4);
     }
 
     /// Row `n` of a group, the `J`-th of it (`J = 4`: any later row): the recursion, with the

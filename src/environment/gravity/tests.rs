@@ -379,7 +379,8 @@ fn every_kernel_copy_is_bit_identical() {
     assert!(checked >= 5 * points().len() * 2, "{checked} comparisons");
 }
 
-/// The row-major AVX2 acceleration kernel against the general one, bit for bit, with the
+/// The row-major AVX2 acceleration kernel (both copies: with the potential, and the
+/// acceleration alone) against the general one, bit for bit, with the
 /// fields it runs in the cases (GGM05C 4×4 and 8×8, GRAIL 8×8): pseudo-random directions over
 /// the sphere and close to the poles, the axes and the equator (signed zeros included), at
 /// radii from the reference radius out to 20 of them.
@@ -443,6 +444,14 @@ fn row_kernel_is_bit_identical_to_general() {
                     v
                 };
                 assert_eq!(bits(general), bits(rows), "{} {d}x{d} at {r:?}", field.name);
+                // The acceleration-only copy of the row-major kernel, which this CPU runs.
+                let acc = g.acceleration(&r);
+                assert_eq!(
+                    acc.map(f64::to_bits),
+                    general.acceleration.map(f64::to_bits),
+                    "{} {d}x{d} at {r:?}: acceleration()",
+                    field.name
+                );
                 checked += 1;
             }
         }
