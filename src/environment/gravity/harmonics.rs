@@ -407,6 +407,12 @@ impl SphericalHarmonicGravity {
     #[inline(always)]
     unsafe fn rows<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
         use std::arch::x86_64::{_mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+        const {
+            assert!(
+                D == 4 || D == 8,
+                "groups of four orders: 0..=D in two or three"
+            )
+        };
         let r2 = r_m.norm_squared();
         let r = r2.sqrt();
         let sh = r_m / r;
@@ -423,10 +429,10 @@ impl SphericalHarmonicGravity {
             (x, y) = (s * x - t * y, s * y + t * x);
         }
 
-        // The degree ≥ 2 sums: [s0, s0p, sg[0], sg[1]] in one register, and the terms of
-        // sg[2] per order m (at m + 1).
+        // The degree ≥ 2 sums: [sg[2], s0p, sg[0], sg[1]] in one register, and the terms of
+        // s0 per order (unused, so not computed, in the acceleration-only copy).
         let mut sums = _mm256_setzero_pd();
-        let mut alpha_terms = [0.0f64; 12];
+        let mut pot_terms = [0.0f64; 12];
         let rows = lanes::Rows {
             tab: &self.rows[..(D / 4 + 1) * (D + 1)],
             diag: &self.diag[..D + 1],
@@ -435,19 +441,19 @@ impl SphericalHarmonicGravity {
             rho2: _mm256_set1_pd(rho2),
         };
         let mut sect = 1.0f64;
-        lanes::group::<D, 0>(&rows, &mut sect, &re, &im, &mut sums, &mut alpha_terms);
-        lanes::group::<D, 1>(&rows, &mut sect, &re, &im, &mut sums, &mut alpha_terms);
+        lanes::group::<D, 0>(&rows, &mut sect, &re, &im, &mut sums, &mut pot_terms);
+        lanes::group::<D, 1>(&rows, &mut sect, &re, &im, &mut sums, &mut pot_terms);
         if D >= 8 {
-            lanes::group::<D, 2>(&rows, &mut sect, &re, &im, &mut sums, &mut alpha_terms);
+            lanes::group::<D, 2>(&rows, &mut sect, &re, &im, &mut sums, &mut pot_terms);
         }
 
         let mut s = [0.0f64; 4];
         _mm256_storeu_pd(s.as_mut_ptr(), sums);
-        let mut sg2 = 0.0;
-        for m in 0..D + 1 {
-            sg2 += alpha_terms[m + 1];
+        let mut s0 = 0.0;
+        for t in &pot_terms[..D + 1] {
+            s0 += t;
         }
-        self.sample(r, r2, &sh, s[0], s[1], [s[2], s[3], sg2], None)
+        self.sample(r, r2, &sh, s0, s[1], [s[2], s[3], s[0]], None)
     }
 
     #[cfg(target_arch = "x86_64")]
@@ -652,7 +658,7 @@ mod lanes {
     /// Orders `4C .. 4C + 3` of a degree-`D` field: rows `4C ..= D` (the lanes are zero
     /// before), continuing the sectoral chain `sect` through rows `4C .. 4C + 3`; then the
     /// per-order terms (`re`, `im`: `(s + i t)^m` at `m + 1`), added in order into `sums` or,
-    /// for `sg[2]`, stored into `alpha_terms[4C .. 4C + 4]`.
+    /// for `s0`, stored into `pot_terms[4C .. 4C + 4]`.
     ///
     /// # Safety
     /// AVX2 present (the caller is compiled with it).
@@ -663,7 +669,7 @@ mod lanes {
         re: &[f64; 13],
         im: &[f64; 13],
         sums: &mut __m256d,
-        alpha_terms: &mut [f64; 12],
+        pot_terms: &mut [f64; 12],
     ) {
         let base = 4 * C;
         let tab = &rows.tab[C * (D + 1)..(C + 1) * (D + 1)];
@@ -709,9 +715,10 @@ mod lanes {
             cr(acc[4], acc[5], rm1, im1),
         ];
         let [t0, t1, t2, t3, t4] = out;
-        // [s0, s0p, sg0, sg1] take the terms of orders base, base + 1, … in turn: the columns
-        // of the 4 × 4 transpose of (t0, t1, t2, t3).
-        let (a, b) = (_mm256_unpacklo_pd(t0, t1), _mm256_unpackhi_pd(t0, t1));
+        // [sg2, s0p, sg0, sg1] take the columns of the 4 × 4 transpose of (t4, t1, t2, t3) in
+        // turn: the terms of orders base, base + 1, … (sg2: one order lower). A column past
+        // order D adds terms of zero sums (±0) to them; lane 0 of t4, order −1, is +0 too.
+        let (a, b) = (_mm256_unpacklo_pd(t4, t1), _mm256_unpackhi_pd(t4, t1));
         let (c, d) = (_mm256_unpacklo_pd(t2, t3), _mm256_unpackhi_pd(t2, t3));
         let cols = [
             _mm256_permute2f128_pd::<0x20>(a, c),
@@ -720,11 +727,11 @@ mod lanes {
             _mm256_permute2f128_pd::<0x31>(b, d),
         ];
         for (l, col) in cols.into_iter().enumerate() {
-            if base + l <= D {
+            if base + l <= D + 1 {
                 *sums = _mm256_add_pd(*sums, col);
             }
         }
-        _mm256_storeu_pd(alpha_terms[base..base + 4].as_mut_ptr(), t4);
+        _mm256_storeu_pd(pot_terms[base..base + 4].as_mut_ptr(), t0);
     }
 
     /// Row `n` of a group, the `J`-th of it (`J = 4`: any later row): the recursion, with the
