@@ -305,15 +305,20 @@ pub fn gmst_rad(ut1_j2000_s: f64) -> f64 {
 /// true of date → Earth-fixed (pseudo-Earth-fixed when polar motion is on). The reference's
 /// IAU-1982 GMST is a function of UT1 alone (no TT part).
 pub fn earth_rotation(pn: &PrecessionNutation, ut1_j2000_s: f64) -> (f64, Mat3) {
+    let gast = gast_rad(pn, ut1_j2000_s);
+    (gast, rot_z(gast))
+}
+
+/// GAST = GMST(UT1) + the equation of the equinoxes of `pn`, reduced to [0, 2π) (rad).
+fn gast_rad(pn: &PrecessionNutation, ut1_j2000_s: f64) -> f64 {
     let g = gmst_rad(ut1_j2000_s) + pn.eq_equinox_rad;
-    let gast = if g < 0.0 {
+    if g < 0.0 {
         g + TAU
     } else if g >= TAU {
         g - TAU
     } else {
         g
-    };
-    (gast, rot_z(gast))
+    }
 }
 
 /// Pole coordinates for the optional polar-motion rotation (rad).
@@ -380,6 +385,43 @@ struct PnEntry {
     pn_t_sim: f64,
     pn: PrecessionNutation,
     t_j2000_to_tod: Mat3,
+    /// The angle-free terms of `rot_z(gast) · t_j2000_to_tod` (row j of the product is
+    /// `(R_j0·A_0k + R_j1·A_1k) + R_j2·A_2k` with `R_02 = R_12 = R_20 = R_21 = 0`, `R_22 = 1`):
+    /// `0·A_2k`, the last term of rows 0 and 1, and the whole of row 2,
+    /// `(0·A_0k + 0·A_1k) + A_2k`. The same operations as the full product, done once per
+    /// refresh instead of at every call.
+    zero_a2: [f64; 3],
+    row2: [f64; 3],
+}
+
+impl PnEntry {
+    fn new(pn_t_sim: f64, pn: PrecessionNutation) -> Self {
+        let a = pn.t_j2000_to_tod();
+        Self {
+            pn_t_sim,
+            pn,
+            t_j2000_to_tod: a,
+            zero_a2: std::array::from_fn(|k| 0.0 * a[(2, k)]),
+            row2: std::array::from_fn(|k| (0.0 * a[(0, k)] + 0.0 * a[(1, k)]) + a[(2, k)]),
+        }
+    }
+
+    /// `rot_z(gast) · t_j2000_to_tod` from `(sin gast, cos gast)`, bit for bit the product.
+    fn t_j2000_to_pef(&self, (s, c): (f64, f64)) -> Mat3 {
+        let a = &self.t_j2000_to_tod;
+        let z = &self.zero_a2;
+        Mat3::new(
+            (c * a[(0, 0)] + s * a[(1, 0)]) + z[0],
+            (c * a[(0, 1)] + s * a[(1, 1)]) + z[1],
+            (c * a[(0, 2)] + s * a[(1, 2)]) + z[2],
+            (-s * a[(0, 0)] + c * a[(1, 0)]) + z[0],
+            (-s * a[(0, 1)] + c * a[(1, 1)]) + z[1],
+            (-s * a[(0, 2)] + c * a[(1, 2)]) + z[2],
+            self.row2[0],
+            self.row2[1],
+            self.row2[2],
+        )
+    }
 }
 
 impl PnCache {
@@ -450,18 +492,19 @@ impl EarthOrientation {
     /// Brings `cache` to the precession–nutation of a step starting at `t_sim_step_start`
     /// (the reference's scheduled refresh) without computing the sidereal rotation.
     pub fn refresh_pn(&self, t_sim_step_start: f64, cache: &mut PnCache) {
-        Self::refresh(self, self.pn_epoch_t_sim(t_sim_step_start), cache);
+        self.refresh_pn_at_epoch(self.pn_epoch_t_sim(t_sim_step_start), cache);
+    }
+
+    /// [`Self::refresh_pn`] for a step whose [`Self::pn_epoch_t_sim`] the caller holds.
+    pub fn refresh_pn_at_epoch(&self, step_pn_epoch: f64, cache: &mut PnCache) {
+        Self::refresh(self, step_pn_epoch, cache);
     }
 
     fn refresh<'c>(&self, pn_t_sim: f64, cache: &'c mut PnCache) -> &'c PnEntry {
-        let valid = matches!(cache.entry, Some(e) if e.pn_t_sim == pn_t_sim);
+        let valid = matches!(&cache.entry, Some(e) if e.pn_t_sim == pn_t_sim);
         if !valid {
             let pn = precession_nutation(self.time.tt_j2000_s(pn_t_sim));
-            cache.entry = Some(PnEntry {
-                pn_t_sim,
-                pn,
-                t_j2000_to_tod: pn.t_j2000_to_tod(),
-            });
+            cache.entry = Some(PnEntry::new(pn_t_sim, pn));
             cache.refreshes += 1;
         }
         cache.entry.as_ref().expect("cache filled above")
@@ -478,13 +521,24 @@ impl EarthOrientation {
         t_sim_step_start: f64,
         cache: &mut PnCache,
     ) -> EarthAttitude {
+        self.evaluate_at_epoch(t_sim, self.pn_epoch_t_sim(t_sim_step_start), cache)
+    }
+
+    /// [`Self::evaluate_in_step`] with the step's [`Self::pn_epoch_t_sim`] held by the caller
+    /// (it is the same for every call of a step).
+    pub fn evaluate_at_epoch(
+        &self,
+        t_sim: f64,
+        step_pn_epoch: f64,
+        cache: &mut PnCache,
+    ) -> EarthAttitude {
         let pn_t_sim = match self.mode {
             RnpMode::Continuous => t_sim,
-            RnpMode::ReferenceCompatible { .. } => self.pn_epoch_t_sim(t_sim_step_start),
+            RnpMode::ReferenceCompatible { .. } => step_pn_epoch,
         };
         let entry = Self::refresh(self, pn_t_sim, cache);
-        let (gast_rad, t_tod_to_pef) = earth_rotation(&entry.pn, self.time.ut1_j2000_s(t_sim));
-        let t_j2000_to_pef = t_tod_to_pef * entry.t_j2000_to_tod;
+        let gast_rad = gast_rad(&entry.pn, self.time.ut1_j2000_s(t_sim));
+        let t_j2000_to_pef = entry.t_j2000_to_pef(gast_rad.sin_cos());
         let t_j2000_to_fixed = match &self.polar_motion {
             Some(pm) => pm.t_pef_to_fixed() * t_j2000_to_pef,
             None => t_j2000_to_pef,
@@ -529,6 +583,27 @@ mod tests {
         }
         fn get(&self, k: &str) -> f64 {
             self.0[k]
+        }
+    }
+
+    /// The per-call product with its angle-free terms done at the refresh is the full
+    /// `rot_z(gast) · t_j2000_to_tod`, bit for bit, in both schedulings.
+    #[test]
+    fn hoisted_rotation_product_is_the_full_product() {
+        for mode in [RnpMode::reference(), RnpMode::Continuous] {
+            let eo = EarthOrientation::new(nesc_time(), mode);
+            let mut cache = PnCache::default();
+            for k in 0..3000 {
+                let t = k as f64 * 9.71;
+                let e = eo.evaluate_in_step(t, t - 0.03125, &mut cache);
+                let (_, pn) = cache.current().unwrap();
+                let (gast, r) = earth_rotation(pn, nesc_time().ut1_j2000_s(t));
+                let full = r * pn.t_j2000_to_tod();
+                assert_eq!(e.gast_rad.to_bits(), gast.to_bits());
+                for (a, b) in e.t_j2000_to_fixed.iter().zip(full.iter()) {
+                    assert_eq!(a.to_bits(), b.to_bits(), "t = {t} s");
+                }
+            }
         }
     }
 

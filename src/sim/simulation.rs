@@ -298,9 +298,30 @@ struct Scratch {
     memo_next: usize,
     /// MET's solar terms of the current UTC date.
     met_day: MetDayMemo,
+    /// The precession–nutation epoch of the last step start asked for: every derivative call
+    /// of a step needs it.
+    step_epoch: StepEpoch,
+}
+
+/// [`EarthOrientation::pn_epoch_t_sim`] of one step start (`t_step` NaN: none yet).
+#[derive(Debug, Clone, Copy)]
+struct StepEpoch {
+    t_step: f64,
+    epoch: f64,
 }
 
 impl Scratch {
+    /// The precession–nutation epoch of the step starting at `t_step`.
+    fn pn_epoch(&mut self, earth: &EarthOrientation, t_step: f64) -> f64 {
+        if self.step_epoch.t_step != t_step {
+            self.step_epoch = StepEpoch {
+                t_step,
+                epoch: earth.pn_epoch_t_sim(t_step),
+            };
+        }
+        self.step_epoch.epoch
+    }
+
     /// The memo's Earth attitude at `t` for the precession–nutation epoch `pn_epoch`, if held.
     fn earth_at(&self, t: f64, pn_epoch: f64) -> Option<EarthAttitude> {
         self.time_memo
@@ -570,6 +591,10 @@ impl Simulation {
                 time_memo: [None; 2],
                 memo_next: 0,
                 met_day: MetDayMemo::default(),
+                step_epoch: StepEpoch {
+                    t_step: f64::NAN,
+                    epoch: f64::NAN,
+                },
             },
             state,
             t: 0.0,
@@ -640,15 +665,7 @@ impl Simulation {
     /// (on at the first step at or after start, off from the first step at or after end) plus
     /// the external inputs, precession–nutation, and the step-start atmosphere.
     pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
-        let mut pn = std::mem::take(&mut self.scratch.pn);
-        let mut day = self.scratch.met_day;
-        let earth = self
-            .scratch
-            .earth_at(t, self.models.earth.pn_epoch_t_sim(t));
-        let res = self.context_with(t, &mut pn, &mut day, earth, false);
-        self.scratch.met_day = day;
-        self.scratch.pn = pn;
-        let (ctx, warning) = res?;
+        let (ctx, warning) = self.context_with(t, true, false)?;
         if let Some(AirError::AboveModel {
             t,
             altitude_m,
@@ -668,44 +685,50 @@ impl Simulation {
         Ok(ctx)
     }
 
-    /// [`Self::step_context`] without side effects on the simulation: the precession–nutation
-    /// and MET date memos are the caller's, and a warning is returned rather than recorded.
-    /// `earth_at_t`: the Earth attitude at `t` for this step's precession–nutation, when the
-    /// caller holds it (the previous step's last derivative call was at `t`).
+    /// [`Self::step_context`] with the warning returned rather than recorded (the memos are
+    /// updated: they hold pure functions of time). `earth_from_memo`: take the Earth attitude
+    /// at `t` from the derivative memo when it holds it (the previous step's last derivative
+    /// call was at `t`).
     fn context_with(
-        &self,
+        &mut self,
         t: f64,
-        pn_memo: &mut PnCache,
-        met_day: &mut MetDayMemo,
-        earth_at_t: Option<EarthAttitude>,
+        earth_from_memo: bool,
         for_output: bool,
     ) -> Result<(StepContext, Option<AirError>), SimError> {
-        let mut ctx = self.loads_context(t);
+        let mut ctx = loads_context(&self.scenario, &self.inputs, &self.state, t);
+        let models = &self.models;
+        let scratch = &mut self.scratch;
         // The memo survives across steps, so the nutation series runs once per 60 s; the
         // sidereal rotation is left to the derivative calls unless the step-start atmosphere
         // needs it.
-        self.models.earth.refresh_pn(t, pn_memo);
+        let epoch = scratch.pn_epoch(&models.earth, t);
+        models.earth.refresh_pn_at_epoch(epoch, &mut scratch.pn);
         let mut warning = None;
         // Continuous scheduling re-evaluates the atmosphere at every derivative call; the
         // step-start evaluation still checks its range, so a violation is reported or fails here.
-        if let Some(atm) = &self.models.atmosphere {
-            let earth = match earth_at_t {
+        if let Some(atm) = &models.atmosphere {
+            let held_earth = if earth_from_memo {
+                scratch.earth_at(t, epoch)
+            } else {
+                None
+            };
+            let earth = match held_earth {
                 Some(e) => e,
-                None => self.models.earth.evaluate_in_step(t, t, pn_memo),
+                None => models.earth.evaluate_at_epoch(t, epoch, &mut scratch.pn),
             };
             // The held air is used by the step only through drag; without drag (cases 5A–5C)
             // only its range check is made here, and `outputs` evaluates the air of its rows
             // itself (`for_output`), from the same state with the same function: same values.
-            let held = !self.models.continuous;
-            let need_air = for_output || (held && self.models.drag_cda_over_m.is_some());
+            let held = !models.continuous;
+            let need_air = for_output || (held && models.drag_cda_over_m.is_some());
             let air = if need_air {
                 air_state(
                     atm,
-                    &self.models.time,
+                    &models.time,
                     t,
                     &self.state.r_j2000_m,
                     &earth.t_j2000_to_fixed,
-                    met_day,
+                    &mut scratch.met_day,
                 )
             } else {
                 air_range_check(atm, t, &self.state.r_j2000_m, &earth.t_j2000_to_fixed)
@@ -733,31 +756,7 @@ impl Simulation {
     }
 
     fn loads_context(&self, t: f64) -> StepContext {
-        let mut ctx = StepContext {
-            t_step: t,
-            force_body_n: self.inputs.force_body_n,
-            torque_body_nm: self.inputs.torque_body_nm,
-            force_j2000_n: self.inputs.force_j2000_n,
-            ..Default::default()
-        };
-        for l in &self.scenario.loads {
-            if l.active_at(t) {
-                let v = Vec3::from(l.value);
-                match (l.kind, l.frame) {
-                    (LoadKind::Force, LoadFrame::Body | LoadFrame::Structural) => {
-                        ctx.force_body_n += v
-                    }
-                    (LoadKind::Force, LoadFrame::J2000) => ctx.force_j2000_n += v,
-                    (LoadKind::Torque, LoadFrame::Body | LoadFrame::Structural) => {
-                        ctx.torque_body_nm += v
-                    }
-                    (LoadKind::Torque, LoadFrame::J2000) => {
-                        ctx.torque_body_nm += self.state.t_j2000_to_body() * v;
-                    }
-                }
-            }
-        }
-        ctx
+        loads_context(&self.scenario, &self.inputs, &self.state, t)
     }
 
     fn derivative(
@@ -1035,13 +1034,10 @@ impl Simulation {
     /// own memos and work buffers: what it leaves in them is what the next step would compute
     /// itself (the memos hold pure functions of time), so the run does not change.
     pub fn outputs(&mut self) -> Outputs {
-        let mut pn = std::mem::take(&mut self.scratch.pn);
-        let mut day = self.scratch.met_day;
-        let ctx = match self.context_with(self.t, &mut pn, &mut day, None, true) {
+        let ctx = match self.context_with(self.t, false, true) {
             Ok((c, _)) => c,
             Err(_) => self.loads_context(self.t),
         };
-        (self.scratch.pn, self.scratch.met_day) = (pn, day);
         let st = &self.state;
         let ev = self
             .models
@@ -1137,6 +1133,39 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// The scheduled loads of a step starting at `t` (on at the first step at or after start, off
+/// from the first step at or after end) plus the external inputs.
+fn loads_context(
+    scenario: &Scenario,
+    inputs: &ExternalInputs,
+    state: &BodyState,
+    t: f64,
+) -> StepContext {
+    let mut ctx = StepContext {
+        t_step: t,
+        force_body_n: inputs.force_body_n,
+        torque_body_nm: inputs.torque_body_nm,
+        force_j2000_n: inputs.force_j2000_n,
+        ..Default::default()
+    };
+    for l in &scenario.loads {
+        if l.active_at(t) {
+            let v = Vec3::from(l.value);
+            match (l.kind, l.frame) {
+                (LoadKind::Force, LoadFrame::Body | LoadFrame::Structural) => ctx.force_body_n += v,
+                (LoadKind::Force, LoadFrame::J2000) => ctx.force_j2000_n += v,
+                (LoadKind::Torque, LoadFrame::Body | LoadFrame::Structural) => {
+                    ctx.torque_body_nm += v
+                }
+                (LoadKind::Torque, LoadFrame::J2000) => {
+                    ctx.torque_body_nm += state.t_j2000_to_body() * v;
+                }
+            }
+        }
+    }
+    ctx
 }
 
 enum AirError {
@@ -1249,7 +1278,7 @@ impl Models {
             || for_output
             || (self.continuous && self.atmosphere.is_some());
         // Precession–nutation epoch of this call: the memo is valid across steps within it.
-        let pn_epoch = self.earth.pn_epoch_t_sim(ctx.t_step);
+        let pn_epoch = scratch.pn_epoch(&self.earth, ctx.t_step);
         // The memo entry is used in place (it is ~300 bytes: copying it per call cost more
         // than the lookup).
         let held = scratch.time_memo.iter().position(|m| {
@@ -1264,7 +1293,7 @@ impl Models {
                     t,
                     pn_epoch,
                     earth: need_earth
-                        .then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut scratch.pn)),
+                        .then(|| self.earth.evaluate_at_epoch(t, pn_epoch, &mut scratch.pn)),
                     // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
                     sun_moon: self.ephemeris.as_ref().map(|eph| {
                         eph.positions_j2000(self.time.tdb_j2000_s(t))
