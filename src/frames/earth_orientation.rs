@@ -526,6 +526,7 @@ impl EarthOrientation {
 
     /// [`Self::evaluate_in_step`] with the step's [`Self::pn_epoch_t_sim`] held by the caller
     /// (it is the same for every call of a step).
+    #[inline]
     pub fn evaluate_at_epoch(
         &self,
         t_sim: f64,

@@ -294,7 +294,7 @@ struct Scratch {
     /// Time-only quantities of the last two distinct derivative times. RK4 evaluates at three
     /// distinct times per step (t, t + h/2 twice, t + h = the next step's t), so this halves
     /// the Earth-rotation and ephemeris work without changing a bit of the result.
-    time_memo: [Option<TimeMemo>; 2],
+    time_memo: [TimeMemo; 2],
     memo_next: usize,
     /// MET's solar terms of the current UTC date.
     met_day: MetDayMemo,
@@ -326,12 +326,12 @@ impl Scratch {
     fn earth_at(&self, t: f64, pn_epoch: f64) -> Option<EarthAttitude> {
         self.time_memo
             .iter()
-            .flatten()
             .find(|m| m.t == t && m.pn_epoch == pn_epoch)
             .and_then(|m| m.earth)
     }
 }
 
+/// A memo entry; `t` NaN: empty.
 #[derive(Debug, Clone, Copy)]
 struct TimeMemo {
     t: f64,
@@ -341,6 +341,16 @@ struct TimeMemo {
     sun_moon: Option<(Vec3, Vec3)>,
     /// Moon-centred runs: MI → PA rotation and the Moon-centred Sun and Earth (m).
     moon: Option<(Mat3, Vec3, Vec3)>,
+}
+
+impl TimeMemo {
+    const EMPTY: TimeMemo = TimeMemo {
+        t: f64::NAN,
+        pn_epoch: f64::NAN,
+        earth: None,
+        sun_moon: None,
+        moon: None,
+    };
 }
 
 #[derive(Debug, Clone)]
@@ -588,7 +598,7 @@ impl Simulation {
                 pn: PnCache::default(),
                 harmonics,
                 gradient_harmonics,
-                time_memo: [None; 2],
+                time_memo: [TimeMemo::EMPTY; 2],
                 memo_next: 0,
                 met_day: MetDayMemo::default(),
                 step_epoch: StepEpoch {
@@ -1273,52 +1283,44 @@ impl Models {
             return self.evaluate_moon(mc, t, state, ctx, scratch);
         }
         let r = &state.r_j2000_m;
-        let mut ev = Evaluation::default();
         let need_earth = self.earth_in_derivative
             || for_output
             || (self.continuous && self.atmosphere.is_some());
         // Precession–nutation epoch of this call: the memo is valid across steps within it.
         let pn_epoch = scratch.pn_epoch(&self.earth, ctx.t_step);
-        // The memo entry is used in place (it is ~300 bytes: copying it per call cost more
-        // than the lookup).
-        let held = scratch.time_memo.iter().position(|m| {
-            m.as_ref().is_some_and(|m| {
-                m.t == t && m.pn_epoch == pn_epoch && m.earth.is_some() >= need_earth
-            })
-        });
+        // The memo entry is used and filled in place (it is ~300 bytes).
+        let held = scratch
+            .time_memo
+            .iter()
+            .position(|m| m.t == t && m.pn_epoch == pn_epoch && (m.earth.is_some() || !need_earth));
         let slot = match held {
             Some(i) => i,
             None => {
-                let m = TimeMemo {
-                    t,
-                    pn_epoch,
-                    earth: need_earth
-                        .then(|| self.earth.evaluate_at_epoch(t, pn_epoch, &mut scratch.pn)),
-                    // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
-                    sun_moon: self.ephemeris.as_ref().map(|eph| {
-                        eph.positions_j2000(self.time.tdb_j2000_s(t))
-                            .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)))
-                    }),
-                    moon: None,
-                };
                 let i = scratch.memo_next;
-                scratch.time_memo[i] = Some(m);
                 scratch.memo_next = 1 - i;
+                let m = &mut scratch.time_memo[i];
+                m.t = t;
+                m.pn_epoch = pn_epoch;
+                m.earth = if need_earth {
+                    Some(self.earth.evaluate_at_epoch(t, pn_epoch, &mut scratch.pn))
+                } else {
+                    None
+                };
+                // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
+                m.sun_moon = self.ephemeris.as_ref().map(|eph| {
+                    eph.positions_j2000(self.time.tdb_j2000_s(t))
+                        .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)))
+                });
+                m.moon = None;
                 i
             }
         };
-        let memo = scratch.time_memo[slot]
-            .as_ref()
-            .expect("slot found or filled above");
+        let memo = &scratch.time_memo[slot];
         let earth = if need_earth {
             memo.earth.as_ref()
         } else {
             None
         };
-        if let Some(e) = &earth {
-            ev.t_j2000_to_fixed = Some(e.t_j2000_to_fixed);
-            ev.gast_rad = e.gast_rad;
-        }
         let mut gradient_fixed = None;
         let mut grav = match (&mut scratch.harmonics, &earth) {
             (Some(sh), Some(e)) => {
@@ -1382,7 +1384,6 @@ impl Models {
             // Cd·A/m is folded into `k`, so area and mass enter as 1.
             nongrav += drag_acceleration(a.density_kg_m3, &v_rel, k, 1.0, 1.0);
         }
-        ev.air = air;
         let mut torque = ctx.torque_body_nm;
         if let Some(t_body) = t_body.filter(|_| self.gg_torque.is_some()) {
             // The central-field tensor has the closed form of the spherical torque.
@@ -1401,12 +1402,29 @@ impl Models {
                 ),
             };
         }
-        ev.loads = Loads {
+        let loads = Loads {
             grav_accel_j2000: grav,
             nongrav_accel_j2000: nongrav,
             torque_body: torque,
         };
-        ev
+        // What only the outputs read is left out of the derivative's evaluations.
+        match (for_output, earth) {
+            (true, Some(e)) => Evaluation {
+                loads,
+                t_j2000_to_fixed: Some(e.t_j2000_to_fixed),
+                gast_rad: e.gast_rad,
+                air,
+            },
+            (true, None) => Evaluation {
+                loads,
+                air,
+                ..Default::default()
+            },
+            (false, _) => Evaluation {
+                loads,
+                ..Default::default()
+            },
+        }
     }
 }
 
@@ -1427,7 +1445,6 @@ impl Models {
         let memo = scratch
             .time_memo
             .iter()
-            .flatten()
             .find(|m| m.t == t && m.moon.is_some())
             .and_then(|m| m.moon);
         let (t_mi_to_pa, sun_m, earth_m) = match memo {
@@ -1454,13 +1471,11 @@ impl Models {
                     None => (nan, nan),
                 };
                 let v = (m, sun, earth);
-                scratch.time_memo[scratch.memo_next] = Some(TimeMemo {
-                    t,
-                    pn_epoch: f64::NAN,
-                    earth: None,
-                    sun_moon: None,
+                scratch.time_memo[scratch.memo_next] = TimeMemo {
                     moon: Some(v),
-                });
+                    t,
+                    ..TimeMemo::EMPTY
+                };
                 scratch.memo_next = 1 - scratch.memo_next;
                 v
             }
