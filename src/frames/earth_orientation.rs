@@ -500,14 +500,21 @@ impl EarthOrientation {
         Self::refresh(self, step_pn_epoch, cache);
     }
 
+    /// The check inlined (every derivative call makes it), the refresh not (once per 60 s).
+    #[inline]
     fn refresh<'c>(&self, pn_t_sim: f64, cache: &'c mut PnCache) -> &'c PnEntry {
         let valid = matches!(&cache.entry, Some(e) if e.pn_t_sim == pn_t_sim);
         if !valid {
-            let pn = precession_nutation(self.time.tt_j2000_s(pn_t_sim));
-            cache.entry = Some(PnEntry::new(pn_t_sim, pn));
-            cache.refreshes += 1;
+            self.refill(pn_t_sim, cache);
         }
         cache.entry.as_ref().expect("cache filled above")
+    }
+
+    #[inline(never)]
+    fn refill(&self, pn_t_sim: f64, cache: &mut PnCache) {
+        let pn = precession_nutation(self.time.tt_j2000_s(pn_t_sim));
+        cache.entry = Some(PnEntry::new(pn_t_sim, pn));
+        cache.refreshes += 1;
     }
 
     /// As [`Self::evaluate`] for a derivative call at `t_sim` inside the integration step that
@@ -526,7 +533,7 @@ impl EarthOrientation {
 
     /// [`Self::evaluate_in_step`] with the step's [`Self::pn_epoch_t_sim`] held by the caller
     /// (it is the same for every call of a step).
-    #[inline]
+    #[inline(always)]
     pub fn evaluate_at_epoch(
         &self,
         t_sim: f64,
