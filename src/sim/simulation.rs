@@ -367,6 +367,9 @@ pub struct Simulation {
     warnings: Vec<String>,
     warned: Vec<WarningKind>,
     pub inputs: ExternalInputs,
+    /// The held quantities of the current step (of the last output row between steps), kept
+    /// in place for the step's derivative calls.
+    ctx: StepContext,
     /// Checked before every integration step: set (e.g. by a SIGINT handler) to stop a run.
     interrupt: Option<Arc<std::sync::atomic::AtomicBool>>,
 }
@@ -613,6 +616,7 @@ impl Simulation {
             warnings: Vec::new(),
             warned: Vec::new(),
             inputs: ExternalInputs::default(),
+            ctx: StepContext::default(),
             interrupt: None,
         };
         // Evaluate once at t = 0 so a model that cannot run here fails now, not mid-run.
@@ -675,7 +679,13 @@ impl Simulation {
     /// (on at the first step at or after start, off from the first step at or after end) plus
     /// the external inputs, precession–nutation, and the step-start atmosphere.
     pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
-        let (ctx, warning) = self.context_with(t, true, false)?;
+        self.prepare_step(t)?;
+        Ok(self.ctx.clone())
+    }
+
+    /// [`Self::step_context`] into `self.ctx`, the warning recorded.
+    fn prepare_step(&mut self, t: f64) -> Result<(), SimError> {
+        let warning = self.context_with(t, true, false)?;
         if let Some(AirError::AboveModel {
             t,
             altitude_m,
@@ -692,11 +702,11 @@ impl Simulation {
                 );
             }
         }
-        Ok(ctx)
+        Ok(())
     }
 
-    /// [`Self::step_context`] with the warning returned rather than recorded (the memos are
-    /// updated: they hold pure functions of time). `earth_from_memo`: take the Earth attitude
+    /// [`Self::step_context`] into `self.ctx`, with the warning returned rather than recorded
+    /// (the memos are updated: they hold pure functions of time). `earth_from_memo`: take the Earth attitude
     /// at `t` from the derivative memo when it holds it (the previous step's last derivative
     /// call was at `t`).
     fn context_with(
@@ -704,8 +714,9 @@ impl Simulation {
         t: f64,
         earth_from_memo: bool,
         for_output: bool,
-    ) -> Result<(StepContext, Option<AirError>), SimError> {
-        let mut ctx = loads_context(&self.scenario, &self.inputs, &self.state, t);
+    ) -> Result<Option<AirError>, SimError> {
+        let ctx = &mut self.ctx;
+        fill_loads_context(ctx, &self.scenario, &self.inputs, &self.state, t);
         let models = &self.models;
         let scratch = &mut self.scratch;
         // The memo survives across steps, so the nutation series runs once per 60 s; the
@@ -762,11 +773,7 @@ impl Simulation {
                 ctx.air = Some(air);
             }
         }
-        Ok((ctx, warning))
-    }
-
-    fn loads_context(&self, t: f64) -> StepContext {
-        loads_context(&self.scenario, &self.inputs, &self.state, t)
+        Ok(warning)
     }
 
     fn derivative(
@@ -799,11 +806,12 @@ impl Simulation {
     /// the step's end (RK4 callers may snap it to the grid afterwards).
     fn integrate_step(&mut self, kind: StepKind) -> Result<(), SimError> {
         let t0 = self.t;
-        let ctx = self.step_context(t0)?;
+        self.prepare_step(t0)?;
         let y = self.state.to_vec();
         let models = &self.models;
         let scratch = &mut self.scratch;
-        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &ctx);
+        let ctx = &self.ctx;
+        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, ctx);
         let (t1, mut y1) = match (kind, self.adaptive.take()) {
             (StepKind::Adaptive { t_limit }, Some((mut bs, h_try))) => {
                 let stepped = bs.step(&mut f, t0, &y, h_try, t_limit);
@@ -1044,14 +1052,19 @@ impl Simulation {
     /// own memos and work buffers: what it leaves in them is what the next step would compute
     /// itself (the memos hold pure functions of time), so the run does not change.
     pub fn outputs(&mut self) -> Outputs {
-        let ctx = match self.context_with(self.t, false, true) {
-            Ok((c, _)) => c,
-            Err(_) => self.loads_context(self.t),
-        };
+        if self.context_with(self.t, false, true).is_err() {
+            fill_loads_context(
+                &mut self.ctx,
+                &self.scenario,
+                &self.inputs,
+                &self.state,
+                self.t,
+            );
+        }
         let st = &self.state;
         let ev = self
             .models
-            .evaluate(self.t, st, &ctx, &mut self.scratch, true);
+            .evaluate(self.t, st, &self.ctx, &mut self.scratch, true);
         let r = st.r_j2000_m;
         let v = st.v_j2000_m_s;
         let t_body = st.t_j2000_to_body();
@@ -1145,20 +1158,21 @@ impl Simulation {
     }
 }
 
-/// The scheduled loads of a step starting at `t` (on at the first step at or after start, off
-/// from the first step at or after end) plus the external inputs.
-fn loads_context(
+/// `ctx` := the scheduled loads of a step starting at `t` (on at the first step at or after
+/// start, off from the first step at or after end) plus the external inputs, no air.
+fn fill_loads_context(
+    ctx: &mut StepContext,
     scenario: &Scenario,
     inputs: &ExternalInputs,
     state: &BodyState,
     t: f64,
-) -> StepContext {
-    let mut ctx = StepContext {
+) {
+    *ctx = StepContext {
         t_step: t,
         force_body_n: inputs.force_body_n,
         torque_body_nm: inputs.torque_body_nm,
         force_j2000_n: inputs.force_j2000_n,
-        ..Default::default()
+        air: None,
     };
     for l in &scenario.loads {
         if l.active_at(t) {
@@ -1175,7 +1189,6 @@ fn loads_context(
             }
         }
     }
-    ctx
 }
 
 enum AirError {
