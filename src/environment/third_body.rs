@@ -45,8 +45,36 @@ pub fn battin_f(q: f64) -> f64 {
 /// r_sat ≠ r_body.
 #[inline]
 pub fn third_body_accel(r_sat_m: &Vec3, r_body_m: &Vec3, gm_body: f64) -> Vec3 {
-    let d2 = r_body_m.norm_squared();
-    let q = r_sat_m.dot(&(r_sat_m - 2.0 * r_body_m)) / d2;
+    third_body_accel_at(r_sat_m, &BodyPosition::new(*r_body_m), gm_body)
+}
+
+/// A perturbing body's geocentric position with the satellite-independent terms of
+/// [`third_body_accel`], for a position that serves several satellite positions.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyPosition {
+    pub r_m: Vec3,
+    /// 2 r, m.
+    pub two_r_m: Vec3,
+    /// |r|², m².
+    pub r2_m2: f64,
+}
+
+impl BodyPosition {
+    #[inline]
+    pub fn new(r_m: Vec3) -> Self {
+        Self {
+            r_m,
+            two_r_m: 2.0 * r_m,
+            r2_m2: r_m.norm_squared(),
+        }
+    }
+}
+
+/// [`third_body_accel`] with the body's terms held: the same operations.
+#[inline]
+pub fn third_body_accel_at(r_sat_m: &Vec3, body: &BodyPosition, gm_body: f64) -> Vec3 {
+    let r_body_m = &body.r_m;
+    let q = r_sat_m.dot(&(r_sat_m - body.two_r_m)) / body.r2_m2;
     let rel = r_body_m - r_sat_m;
     let rel2 = rel.norm_squared();
     let rel3 = rel2 * rel2.sqrt();
@@ -143,6 +171,31 @@ mod tests {
     }
     fn leo() -> Vec3 {
         Vec3::new(-4_292_653.41, 955_168.47, 5_139_356.57)
+    }
+
+    /// The held body terms give the one-expression formula's bits.
+    #[test]
+    fn held_body_terms_are_the_formula() {
+        let formula = |r: &Vec3, d: &Vec3, gm: f64| {
+            let q = r.dot(&(r - 2.0 * d)) / d.norm_squared();
+            let rel = d - r;
+            let rel2 = rel.norm_squared();
+            -(gm / (rel2 * rel2.sqrt())) * (r + battin_f(q) * d)
+        };
+        let d = Vec3::new(1.3e11, -6.2e10, -2.7e10);
+        let body = BodyPosition::new(d);
+        for k in 0..1000 {
+            let a = k as f64 * 0.0137;
+            let r = Vec3::new(6.8e6 * a.cos(), 6.8e6 * a.sin(), 1e5 * (3.0 * a).sin());
+            let (x, y) = (
+                third_body_accel_at(&r, &body, 1.3e20),
+                formula(&r, &d, 1.3e20),
+            );
+            assert!(x
+                .iter()
+                .zip(y.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
     }
 
     #[test]

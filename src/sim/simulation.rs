@@ -11,7 +11,9 @@ use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::environment::spice::{Kernels, SpiceError};
-use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
+use crate::environment::third_body::{
+    third_body_accel, third_body_accel_at, BodyPosition, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2,
+};
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
 use crate::frames::geodetic::{fixed_to_geodetic, Geodetic};
@@ -338,7 +340,7 @@ struct TimeMemo {
     pn_epoch: f64,
     earth: Option<EarthAttitude>,
     /// Geocentric Sun and Moon positions, J2000, m.
-    sun_moon: Option<(Vec3, Vec3)>,
+    sun_moon: Option<(BodyPosition, BodyPosition)>,
     /// Moon-centred runs: MI → PA rotation and the Moon-centred Sun and Earth (m).
     moon: Option<(Mat3, Vec3, Vec3)>,
 }
@@ -1321,8 +1323,10 @@ impl Models {
                 };
                 // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
                 m.sun_moon = self.ephemeris.as_ref().map(|eph| {
-                    eph.positions_j2000(self.time.tdb_j2000_s(t))
-                        .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)))
+                    let (sun, moon) = eph
+                        .positions_j2000(self.time.tdb_j2000_s(t))
+                        .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)));
+                    (BodyPosition::new(sun), BodyPosition::new(moon))
                 });
                 m.moon = None;
                 i
@@ -1358,10 +1362,10 @@ impl Models {
         // TT stands in for TDB (see the ephemeris module for the size of that approximation).
         if let Some((sun_m, moon_m)) = &memo.sun_moon {
             if self.sun {
-                grav += third_body_accel(r, sun_m, self.gm_sun);
+                grav += third_body_accel_at(r, sun_m, self.gm_sun);
             }
             if self.moon {
-                grav += third_body_accel(r, moon_m, self.gm_moon);
+                grav += third_body_accel_at(r, moon_m, self.gm_moon);
             }
         }
         // The body-to-J2000 rotation only where a body-axes force or a torque model needs it:
