@@ -11,7 +11,9 @@ use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::environment::spice::{Kernels, SpiceError};
-use crate::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
+use crate::environment::third_body::{
+    third_body_accel, third_body_accel_at, BodyPosition, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2,
+};
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
 use crate::frames::geodetic::{fixed_to_geodetic, Geodetic};
@@ -294,32 +296,63 @@ struct Scratch {
     /// Time-only quantities of the last two distinct derivative times. RK4 evaluates at three
     /// distinct times per step (t, t + h/2 twice, t + h = the next step's t), so this halves
     /// the Earth-rotation and ephemeris work without changing a bit of the result.
-    time_memo: [Option<TimeMemo>; 2],
+    time_memo: [TimeMemo; 2],
     memo_next: usize,
     /// MET's solar terms of the current UTC date.
     met_day: MetDayMemo,
+    /// The precession–nutation epoch of the last step start asked for: every derivative call
+    /// of a step needs it.
+    step_epoch: StepEpoch,
+}
+
+/// [`EarthOrientation::pn_epoch_t_sim`] of one step start (`t_step` NaN: none yet).
+#[derive(Debug, Clone, Copy)]
+struct StepEpoch {
+    t_step: f64,
+    epoch: f64,
 }
 
 impl Scratch {
+    /// The precession–nutation epoch of the step starting at `t_step`.
+    fn pn_epoch(&mut self, earth: &EarthOrientation, t_step: f64) -> f64 {
+        if self.step_epoch.t_step != t_step {
+            self.step_epoch = StepEpoch {
+                t_step,
+                epoch: earth.pn_epoch_t_sim(t_step),
+            };
+        }
+        self.step_epoch.epoch
+    }
+
     /// The memo's Earth attitude at `t` for the precession–nutation epoch `pn_epoch`, if held.
     fn earth_at(&self, t: f64, pn_epoch: f64) -> Option<EarthAttitude> {
         self.time_memo
             .iter()
-            .flatten()
             .find(|m| m.t == t && m.pn_epoch == pn_epoch)
             .and_then(|m| m.earth)
     }
 }
 
+/// A memo entry; `t` NaN: empty.
 #[derive(Debug, Clone, Copy)]
 struct TimeMemo {
     t: f64,
     pn_epoch: f64,
     earth: Option<EarthAttitude>,
     /// Geocentric Sun and Moon positions, J2000, m.
-    sun_moon: Option<(Vec3, Vec3)>,
+    sun_moon: Option<(BodyPosition, BodyPosition)>,
     /// Moon-centred runs: MI → PA rotation and the Moon-centred Sun and Earth (m).
     moon: Option<(Mat3, Vec3, Vec3)>,
+}
+
+impl TimeMemo {
+    const EMPTY: TimeMemo = TimeMemo {
+        t: f64::NAN,
+        pn_epoch: f64::NAN,
+        earth: None,
+        sun_moon: None,
+        moon: None,
+    };
 }
 
 #[derive(Debug, Clone)]
@@ -336,6 +369,9 @@ pub struct Simulation {
     warnings: Vec<String>,
     warned: Vec<WarningKind>,
     pub inputs: ExternalInputs,
+    /// The held quantities of the current step (of the last output row between steps), kept
+    /// in place for the step's derivative calls.
+    ctx: StepContext,
     /// Checked before every integration step: set (e.g. by a SIGINT handler) to stop a run.
     interrupt: Option<Arc<std::sync::atomic::AtomicBool>>,
 }
@@ -568,9 +604,13 @@ impl Simulation {
                 pn: PnCache::default(),
                 harmonics,
                 gradient_harmonics,
-                time_memo: [None; 2],
+                time_memo: [TimeMemo::EMPTY; 2],
                 memo_next: 0,
                 met_day: MetDayMemo::default(),
+                step_epoch: StepEpoch {
+                    t_step: f64::NAN,
+                    epoch: f64::NAN,
+                },
             },
             state,
             t: 0.0,
@@ -579,6 +619,7 @@ impl Simulation {
             warnings: Vec::new(),
             warned: Vec::new(),
             inputs: ExternalInputs::default(),
+            ctx: StepContext::default(),
             interrupt: None,
         };
         // Evaluate once at t = 0 so a model that cannot run here fails now, not mid-run.
@@ -641,15 +682,13 @@ impl Simulation {
     /// (on at the first step at or after start, off from the first step at or after end) plus
     /// the external inputs, precession–nutation, and the step-start atmosphere.
     pub fn step_context(&mut self, t: f64) -> Result<StepContext, SimError> {
-        let mut pn = std::mem::take(&mut self.scratch.pn);
-        let mut day = self.scratch.met_day;
-        let earth = self
-            .scratch
-            .earth_at(t, self.models.earth.pn_epoch_t_sim(t));
-        let res = self.context_with(t, &mut pn, &mut day, earth, false);
-        self.scratch.met_day = day;
-        self.scratch.pn = pn;
-        let (ctx, warning) = res?;
+        self.prepare_step(t)?;
+        Ok(self.ctx.clone())
+    }
+
+    /// [`Self::step_context`] into `self.ctx`, the warning recorded.
+    fn prepare_step(&mut self, t: f64) -> Result<(), SimError> {
+        let warning = self.context_with(t, true, false)?;
         if let Some(AirError::AboveModel {
             t,
             altitude_m,
@@ -666,47 +705,54 @@ impl Simulation {
                 );
             }
         }
-        Ok(ctx)
+        Ok(())
     }
 
-    /// [`Self::step_context`] without side effects on the simulation: the precession–nutation
-    /// and MET date memos are the caller's, and a warning is returned rather than recorded.
-    /// `earth_at_t`: the Earth attitude at `t` for this step's precession–nutation, when the
-    /// caller holds it (the previous step's last derivative call was at `t`).
+    /// [`Self::step_context`] into `self.ctx`, with the warning returned rather than recorded
+    /// (the memos are updated: they hold pure functions of time). `earth_from_memo`: take the Earth attitude
+    /// at `t` from the derivative memo when it holds it (the previous step's last derivative
+    /// call was at `t`).
     fn context_with(
-        &self,
+        &mut self,
         t: f64,
-        pn_memo: &mut PnCache,
-        met_day: &mut MetDayMemo,
-        earth_at_t: Option<EarthAttitude>,
+        earth_from_memo: bool,
         for_output: bool,
-    ) -> Result<(StepContext, Option<AirError>), SimError> {
-        let mut ctx = self.loads_context(t);
+    ) -> Result<Option<AirError>, SimError> {
+        let ctx = &mut self.ctx;
+        fill_loads_context(ctx, &self.scenario, &self.inputs, &self.state, t);
+        let models = &self.models;
+        let scratch = &mut self.scratch;
         // The memo survives across steps, so the nutation series runs once per 60 s; the
         // sidereal rotation is left to the derivative calls unless the step-start atmosphere
         // needs it.
-        self.models.earth.refresh_pn(t, pn_memo);
+        let epoch = scratch.pn_epoch(&models.earth, t);
+        models.earth.refresh_pn_at_epoch(epoch, &mut scratch.pn);
         let mut warning = None;
         // Continuous scheduling re-evaluates the atmosphere at every derivative call; the
         // step-start evaluation still checks its range, so a violation is reported or fails here.
-        if let Some(atm) = &self.models.atmosphere {
-            let earth = match earth_at_t {
+        if let Some(atm) = &models.atmosphere {
+            let held_earth = if earth_from_memo {
+                scratch.earth_at(t, epoch)
+            } else {
+                None
+            };
+            let earth = match held_earth {
                 Some(e) => e,
-                None => self.models.earth.evaluate_in_step(t, t, pn_memo),
+                None => models.earth.evaluate_at_epoch(t, epoch, &mut scratch.pn),
             };
             // The held air is used by the step only through drag; without drag (cases 5A–5C)
             // only its range check is made here, and `outputs` evaluates the air of its rows
             // itself (`for_output`), from the same state with the same function: same values.
-            let held = !self.models.continuous;
-            let need_air = for_output || (held && self.models.drag_cda_over_m.is_some());
+            let held = !models.continuous;
+            let need_air = for_output || (held && models.drag_cda_over_m.is_some());
             let air = if need_air {
                 air_state(
                     atm,
-                    &self.models.time,
+                    &models.time,
                     t,
                     &self.state.r_j2000_m,
                     &earth.t_j2000_to_fixed,
-                    met_day,
+                    &mut scratch.met_day,
                 )
             } else {
                 air_range_check(atm, t, &self.state.r_j2000_m, &earth.t_j2000_to_fixed)
@@ -730,35 +776,7 @@ impl Simulation {
                 ctx.air = Some(air);
             }
         }
-        Ok((ctx, warning))
-    }
-
-    fn loads_context(&self, t: f64) -> StepContext {
-        let mut ctx = StepContext {
-            t_step: t,
-            force_body_n: self.inputs.force_body_n,
-            torque_body_nm: self.inputs.torque_body_nm,
-            force_j2000_n: self.inputs.force_j2000_n,
-            ..Default::default()
-        };
-        for l in &self.scenario.loads {
-            if l.active_at(t) {
-                let v = Vec3::from(l.value);
-                match (l.kind, l.frame) {
-                    (LoadKind::Force, LoadFrame::Body | LoadFrame::Structural) => {
-                        ctx.force_body_n += v
-                    }
-                    (LoadKind::Force, LoadFrame::J2000) => ctx.force_j2000_n += v,
-                    (LoadKind::Torque, LoadFrame::Body | LoadFrame::Structural) => {
-                        ctx.torque_body_nm += v
-                    }
-                    (LoadKind::Torque, LoadFrame::J2000) => {
-                        ctx.torque_body_nm += self.state.t_j2000_to_body() * v;
-                    }
-                }
-            }
-        }
-        ctx
+        Ok(warning)
     }
 
     fn derivative(
@@ -791,11 +809,12 @@ impl Simulation {
     /// the step's end (RK4 callers may snap it to the grid afterwards).
     fn integrate_step(&mut self, kind: StepKind) -> Result<(), SimError> {
         let t0 = self.t;
-        let ctx = self.step_context(t0)?;
+        self.prepare_step(t0)?;
         let y = self.state.to_vec();
         let models = &self.models;
         let scratch = &mut self.scratch;
-        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, &ctx);
+        let ctx = &self.ctx;
+        let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, ctx);
         let (t1, mut y1) = match (kind, self.adaptive.take()) {
             (StepKind::Adaptive { t_limit }, Some((mut bs, h_try))) => {
                 let stepped = bs.step(&mut f, t0, &y, h_try, t_limit);
@@ -1036,17 +1055,19 @@ impl Simulation {
     /// own memos and work buffers: what it leaves in them is what the next step would compute
     /// itself (the memos hold pure functions of time), so the run does not change.
     pub fn outputs(&mut self) -> Outputs {
-        let mut pn = std::mem::take(&mut self.scratch.pn);
-        let mut day = self.scratch.met_day;
-        let ctx = match self.context_with(self.t, &mut pn, &mut day, None, true) {
-            Ok((c, _)) => c,
-            Err(_) => self.loads_context(self.t),
-        };
-        (self.scratch.pn, self.scratch.met_day) = (pn, day);
+        if self.context_with(self.t, false, true).is_err() {
+            fill_loads_context(
+                &mut self.ctx,
+                &self.scenario,
+                &self.inputs,
+                &self.state,
+                self.t,
+            );
+        }
         let st = &self.state;
         let ev = self
             .models
-            .evaluate(self.t, st, &ctx, &mut self.scratch, true);
+            .evaluate(self.t, st, &self.ctx, &mut self.scratch, true);
         let r = st.r_j2000_m;
         let v = st.v_j2000_m_s;
         let t_body = st.t_j2000_to_body();
@@ -1137,6 +1158,39 @@ impl Simulation {
             sink(&self.outputs())?;
         }
         Ok(())
+    }
+}
+
+/// `ctx` := the scheduled loads of a step starting at `t` (on at the first step at or after
+/// start, off from the first step at or after end) plus the external inputs, no air.
+fn fill_loads_context(
+    ctx: &mut StepContext,
+    scenario: &Scenario,
+    inputs: &ExternalInputs,
+    state: &BodyState,
+    t: f64,
+) {
+    *ctx = StepContext {
+        t_step: t,
+        force_body_n: inputs.force_body_n,
+        torque_body_nm: inputs.torque_body_nm,
+        force_j2000_n: inputs.force_j2000_n,
+        air: None,
+    };
+    for l in &scenario.loads {
+        if l.active_at(t) {
+            let v = Vec3::from(l.value);
+            match (l.kind, l.frame) {
+                (LoadKind::Force, LoadFrame::Body | LoadFrame::Structural) => ctx.force_body_n += v,
+                (LoadKind::Force, LoadFrame::J2000) => ctx.force_j2000_n += v,
+                (LoadKind::Torque, LoadFrame::Body | LoadFrame::Structural) => {
+                    ctx.torque_body_nm += v
+                }
+                (LoadKind::Torque, LoadFrame::J2000) => {
+                    ctx.torque_body_nm += state.t_j2000_to_body() * v;
+                }
+            }
+        }
     }
 }
 
@@ -1245,52 +1299,46 @@ impl Models {
             return self.evaluate_moon(mc, t, state, ctx, scratch);
         }
         let r = &state.r_j2000_m;
-        let mut ev = Evaluation::default();
         let need_earth = self.earth_in_derivative
             || for_output
             || (self.continuous && self.atmosphere.is_some());
         // Precession–nutation epoch of this call: the memo is valid across steps within it.
-        let pn_epoch = self.earth.pn_epoch_t_sim(ctx.t_step);
-        // The memo entry is used in place (it is ~300 bytes: copying it per call cost more
-        // than the lookup).
-        let held = scratch.time_memo.iter().position(|m| {
-            m.as_ref().is_some_and(|m| {
-                m.t == t && m.pn_epoch == pn_epoch && m.earth.is_some() >= need_earth
-            })
-        });
+        let pn_epoch = scratch.pn_epoch(&self.earth, ctx.t_step);
+        // The memo entry is used and filled in place (it is ~300 bytes).
+        let held = scratch
+            .time_memo
+            .iter()
+            .position(|m| m.t == t && m.pn_epoch == pn_epoch && (m.earth.is_some() || !need_earth));
         let slot = match held {
             Some(i) => i,
             None => {
-                let m = TimeMemo {
-                    t,
-                    pn_epoch,
-                    earth: need_earth
-                        .then(|| self.earth.evaluate_in_step(t, ctx.t_step, &mut scratch.pn)),
-                    // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
-                    sun_moon: self.ephemeris.as_ref().map(|eph| {
-                        eph.positions_j2000(self.time.tdb_j2000_s(t))
-                            .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)))
-                    }),
-                    moon: None,
-                };
                 let i = scratch.memo_next;
-                scratch.time_memo[i] = Some(m);
                 scratch.memo_next = 1 - i;
+                let m = &mut scratch.time_memo[i];
+                m.t = t;
+                m.pn_epoch = pn_epoch;
+                m.earth = if need_earth {
+                    Some(self.earth.evaluate_at_epoch(t, pn_epoch, &mut scratch.pn))
+                } else {
+                    None
+                };
+                // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
+                m.sun_moon = self.ephemeris.as_ref().map(|eph| {
+                    let (sun, moon) = eph
+                        .positions_j2000(self.time.tdb_j2000_s(t))
+                        .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)));
+                    (BodyPosition::new(sun), BodyPosition::new(moon))
+                });
+                m.moon = None;
                 i
             }
         };
-        let memo = scratch.time_memo[slot]
-            .as_ref()
-            .expect("slot found or filled above");
+        let memo = &scratch.time_memo[slot];
         let earth = if need_earth {
             memo.earth.as_ref()
         } else {
             None
         };
-        if let Some(e) = &earth {
-            ev.t_j2000_to_fixed = Some(e.t_j2000_to_fixed);
-            ev.gast_rad = e.gast_rad;
-        }
         let mut gradient_fixed = None;
         let mut grav = match (&mut scratch.harmonics, &earth) {
             (Some(sh), Some(e)) => {
@@ -1315,10 +1363,10 @@ impl Models {
         // TT stands in for TDB (see the ephemeris module for the size of that approximation).
         if let Some((sun_m, moon_m)) = &memo.sun_moon {
             if self.sun {
-                grav += third_body_accel(r, sun_m, self.gm_sun);
+                grav += third_body_accel_at(r, sun_m, self.gm_sun);
             }
             if self.moon {
-                grav += third_body_accel(r, moon_m, self.gm_moon);
+                grav += third_body_accel_at(r, moon_m, self.gm_moon);
             }
         }
         // The body-to-J2000 rotation only where a body-axes force or a torque model needs it:
@@ -1354,7 +1402,6 @@ impl Models {
             // Cd·A/m is folded into `k`, so area and mass enter as 1.
             nongrav += drag_acceleration(a.density_kg_m3, &v_rel, k, 1.0, 1.0);
         }
-        ev.air = air;
         let mut torque = ctx.torque_body_nm;
         if let Some(t_body) = t_body.filter(|_| self.gg_torque.is_some()) {
             // The central-field tensor has the closed form of the spherical torque.
@@ -1373,12 +1420,29 @@ impl Models {
                 ),
             };
         }
-        ev.loads = Loads {
+        let loads = Loads {
             grav_accel_j2000: grav,
             nongrav_accel_j2000: nongrav,
             torque_body: torque,
         };
-        ev
+        // What only the outputs read is left out of the derivative's evaluations.
+        match (for_output, earth) {
+            (true, Some(e)) => Evaluation {
+                loads,
+                t_j2000_to_fixed: Some(e.t_j2000_to_fixed),
+                gast_rad: e.gast_rad,
+                air,
+            },
+            (true, None) => Evaluation {
+                loads,
+                air,
+                ..Default::default()
+            },
+            (false, _) => Evaluation {
+                loads,
+                ..Default::default()
+            },
+        }
     }
 }
 
@@ -1399,7 +1463,6 @@ impl Models {
         let memo = scratch
             .time_memo
             .iter()
-            .flatten()
             .find(|m| m.t == t && m.moon.is_some())
             .and_then(|m| m.moon);
         let (t_mi_to_pa, sun_m, earth_m) = match memo {
@@ -1426,13 +1489,11 @@ impl Models {
                     None => (nan, nan),
                 };
                 let v = (m, sun, earth);
-                scratch.time_memo[scratch.memo_next] = Some(TimeMemo {
-                    t,
-                    pn_epoch: f64::NAN,
-                    earth: None,
-                    sun_moon: None,
+                scratch.time_memo[scratch.memo_next] = TimeMemo {
                     moon: Some(v),
-                });
+                    t,
+                    ..TimeMemo::EMPTY
+                };
                 scratch.memo_next = 1 - scratch.memo_next;
                 v
             }
