@@ -272,6 +272,74 @@ pub fn clenshaw3(c: [&[f64]; 3], x: f64) -> [f64; 3] {
     ]
 }
 
+/// [`clenshaw3`] of three vectors' X, Y, Z series, each vector with its own argument `x[v]`,
+/// from a lane layout: `c[v][k]` holds degree k's coefficients `[x, y, z, 0]`. Every lane is
+/// [`clenshaw3`]'s operations in its order, so each of the first three lanes is its result bit
+/// for bit; four lanes to a vector, the three recurrences run as three vector chains.
+///
+/// The three series must have the same length; a shorter one may be padded with zero
+/// high-degree coefficients without changing a bit: through the padding b₁ = b₂ = +0, the
+/// state [`clenshaw3`] starts from (0 + 2x·0 − 0 = +0 for either sign of 2x·0).
+#[inline(always)]
+pub fn clenshaw_lanes3(c: [&[[f64; 4]]; 3], x: [f64; 3]) -> [[f64; 4]; 3] {
+    let two_x = x.map(|x| 2.0 * x);
+    let (mut b1, mut b2) = ([[0.0; 4]; 3], [[0.0; 4]; 3]);
+    let it = c[0][1..].iter().zip(&c[1][1..]).zip(&c[2][1..]).rev();
+    for ((k0, k1), k2) in it {
+        let k = [k0, k1, k2];
+        let b0: [[f64; 4]; 3] = std::array::from_fn(|v| {
+            std::array::from_fn(|l| k[v][l] + two_x[v] * b1[v][l] - b2[v][l])
+        });
+        (b1, b2) = (b0, b1);
+    }
+    std::array::from_fn(|v| std::array::from_fn(|l| (x[v] * b1[v][l] - b2[v][l]) + c[v][0][l]))
+}
+
+/// [`clenshaw_lanes3`] with each vector's four lanes in one AVX register (the compiler's own
+/// vectorisation of the arrays drops the unused fourth lane and shuffles the other nine across
+/// registers at every degree). The same IEEE operations per lane, separate multiply and add.
+///
+/// # Safety
+/// The CPU must support AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+pub unsafe fn clenshaw_lanes3_avx(c: [&[[f64; 4]]; 3], x: [f64; 3]) -> [[f64; 4]; 3] {
+    use std::arch::x86_64::*;
+    // SAFETY (the loads): each `[f64; 4]` is four consecutive f64, read unaligned.
+    let ld = |p: &[f64; 4]| unsafe { _mm256_loadu_pd(p.as_ptr()) };
+    let xv = x.map(|x| _mm256_set1_pd(x));
+    let two_x = x.map(|x| _mm256_set1_pd(2.0 * x));
+    let zero = _mm256_setzero_pd();
+    let step = |k: &[f64; 4], v: usize, b1: __m256d, b2: __m256d| {
+        _mm256_sub_pd(_mm256_add_pd(ld(k), _mm256_mul_pd(two_x[v], b1)), b2)
+    };
+    let (mut b1, mut b2) = ([zero; 3], [zero; 3]);
+    // Two degrees a pass, b1 and b2 trading roles instead of being copied.
+    let pairs = |v: usize| c[v][1..].rchunks_exact(2);
+    for ((p0, p1), p2) in pairs(0).zip(pairs(1)).zip(pairs(2)) {
+        let p = [p0, p1, p2];
+        for v in 0..3 {
+            b2[v] = step(&p[v][1], v, b1[v], b2[v]);
+            b1[v] = step(&p[v][0], v, b2[v], b1[v]);
+        }
+    }
+    if let [r0] = pairs(0).remainder() {
+        let r = [r0, &pairs(1).remainder()[0], &pairs(2).remainder()[0]];
+        let b0: [__m256d; 3] = std::array::from_fn(|v| step(r[v], v, b1[v], b2[v]));
+        (b1, b2) = (b0, b1);
+    }
+    std::array::from_fn(|v| {
+        let s = _mm256_add_pd(
+            _mm256_sub_pd(_mm256_mul_pd(xv[v], b1[v]), b2[v]),
+            ld(&c[v][0]),
+        );
+        let mut out = [0.0; 4];
+        // SAFETY: `out` is four f64.
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), s) };
+        out
+    })
+}
+
 /// d/dx Σ c_k T_k(x) = Σ_{k≥1} k c_k U_{k−1}(x), by Clenshaw's recurrence for the U series.
 #[inline]
 pub fn clenshaw_derivative(c: &[f64], x: f64) -> f64 {
@@ -371,6 +439,72 @@ mod tests {
                 );
             }
             assert!(rem_euclid_exact(f64::NAN, m).is_nan());
+        }
+    }
+
+    #[test]
+    fn lane_kernels_are_clenshaw3_bit_for_bit() {
+        // Three vectors with different lengths (the shorter padded with zero high degrees),
+        // arguments over [−1, 1] including its ends and ±0.
+        let mut u: u64 = 0x0123_4567_89AB_CDEF;
+        let mut rnd = || {
+            u ^= u << 13;
+            u ^= u >> 7;
+            u ^= u << 17;
+            (u >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for trial in 0..2_000 {
+            let lens = [2 + trial % 12, 2 + (trial / 3) % 14, 13];
+            let n = *lens.iter().max().unwrap();
+            let series: Vec<[Vec<f64>; 3]> = lens
+                .iter()
+                .map(|&len| {
+                    std::array::from_fn(|_| {
+                        (0..len).map(|k| rnd() * 1e8 / (1 + k * k) as f64).collect()
+                    })
+                })
+                .collect();
+            let lanes: Vec<Vec<[f64; 4]>> = series
+                .iter()
+                .map(|s| {
+                    (0..n)
+                        .map(|k| {
+                            std::array::from_fn(|l| {
+                                if l < 3 && k < s[l].len() {
+                                    s[l][k]
+                                } else {
+                                    0.0
+                                }
+                            })
+                        })
+                        .collect()
+                })
+                .collect();
+            let x = match trial {
+                0 => [1.0, -1.0, 0.0],
+                1 => [-0.0, 1.0, -1.0],
+                _ => [rnd(), rnd(), rnd()],
+            };
+            let c = [&lanes[0][..], &lanes[1][..], &lanes[2][..]];
+            let mut kernels = vec![clenshaw_lanes3(c, x)];
+            #[cfg(target_arch = "x86_64")]
+            if std::arch::is_x86_feature_detected!("avx") {
+                // SAFETY: AVX is present.
+                kernels.push(unsafe { clenshaw_lanes3_avx(c, x) });
+            }
+            for got in kernels {
+                for v in 0..3 {
+                    let s = &series[v];
+                    let want = clenshaw3([&s[0], &s[1], &s[2]], x[v]);
+                    for l in 0..3 {
+                        assert_eq!(
+                            got[v][l].to_bits(),
+                            want[l].to_bits(),
+                            "trial {trial} v {v} l {l}"
+                        );
+                    }
+                }
+            }
         }
     }
 

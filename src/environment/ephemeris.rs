@@ -159,6 +159,19 @@ pub struct Ephemeris {
     clight_km_s: f64,
     denum: f64,
     coeffs: Vec<f64>,
+    /// Subinterval length of each body, s: `record_s / n_sub`.
+    sub_s: [f64; 3],
+    /// The positions-only evaluation's copy of the coefficients ([`crate::math::clenshaw_lanes3`]'s
+    /// layout): per record, per body, per subinterval, `n_lanes` degrees of `[x, y, z, 0]`, each
+    /// body's series padded with zero high-degree terms to the longest one's length.
+    lanes: Vec<[f64; 4]>,
+    n_lanes: usize,
+    /// Index of each body's first subinterval within a record's lanes, and their total.
+    sub_base: [usize; 3],
+    subs_per_record: usize,
+    /// Whether this CPU runs AVX: the lane kernel is then compiled for it (four lanes to a
+    /// register; the same operations, so the same values).
+    avx: bool,
 }
 
 impl Ephemeris {
@@ -239,6 +252,25 @@ impl Ephemeris {
                 });
             }
         }
+        let bodies = [f.blocks[0], f.blocks[1], f.blocks[2]];
+        let n_lanes = bodies.iter().map(|b| b.n_coef).max().unwrap_or(0);
+        let sub_base = [0, bodies[0].n_sub, bodies[0].n_sub + bodies[1].n_sub];
+        let subs_per_record = sub_base[2] + bodies[2].n_sub;
+        let mut lanes = Vec::with_capacity(f.n_records * subs_per_record * n_lanes);
+        for rec in f.coeffs.chunks_exact(f.record_len) {
+            for b in &bodies {
+                let n = b.n_coef;
+                for block in rec[b.offset..b.offset + b.n_sub * 3 * n].chunks_exact(3 * n) {
+                    lanes.extend((0..n_lanes).map(|j| {
+                        if j < n {
+                            [block[j], block[n + j], block[2 * n + j], 0.0]
+                        } else {
+                            [0.0; 4]
+                        }
+                    }));
+                }
+            }
+        }
         Ok(Ephemeris {
             path,
             source: f.source,
@@ -250,7 +282,7 @@ impl Ephemeris {
             record_s: f.record_s,
             n_records: f.n_records,
             record_len: f.record_len,
-            bodies: [f.blocks[0], f.blocks[1], f.blocks[2]],
+            bodies,
             au_km,
             emrat,
             gms_au3_day2,
@@ -258,6 +290,12 @@ impl Ephemeris {
             clight_km_s,
             denum,
             coeffs: f.coeffs,
+            sub_s: bodies.map(|b| f.record_s / b.n_sub as f64),
+            lanes,
+            n_lanes,
+            sub_base,
+            subs_per_record,
+            avx: avx_detected(),
         })
     }
 
@@ -360,33 +398,57 @@ impl Ephemeris {
     #[inline]
     pub fn state_km(&self, body: Body, tdb_j2000_s: f64) -> Result<(Vec3, Vec3), EphemerisError> {
         let i = self.record_index(tdb_j2000_s)?;
-        Ok(self.eval_in_record(i, body, tdb_j2000_s))
+        Ok(self.eval_record(i, body, tdb_j2000_s))
     }
 
-    #[inline]
-    fn eval_in_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
-        self.eval_record::<true>(i, body, t)
-    }
-
-    /// Positions (km) of the Sun, the EMB and the Moon at `t` from record `i`.
+    /// Positions (km) of the Sun, the EMB and the Moon at `t` from record `i`: the values of
+    /// [`Self::eval_record`]'s positions, from the lane copy of the coefficients.
     #[inline]
     fn positions_in_record(&self, i: usize, t: f64) -> [Vec3; 3] {
-        [Body::Sun, Body::EarthMoonBarycenter, Body::Moon]
-            .map(|b| self.eval_record::<false>(i, b, t).0)
+        let (c, x) = self.lane_segments(i, t);
+        #[cfg(target_arch = "x86_64")]
+        let p = if self.avx {
+            // SAFETY: AVX was detected on this CPU when the ephemeris was loaded.
+            unsafe { crate::math::clenshaw_lanes3_avx(c, x) }
+        } else {
+            crate::math::clenshaw_lanes3(c, x)
+        };
+        #[cfg(not(target_arch = "x86_64"))]
+        let p = crate::math::clenshaw_lanes3(c, x);
+        p.map(|p| Vec3::new(p[0], p[1], p[2]))
+    }
+
+    /// The lane coefficients of the Sun's, the EMB's and the Moon's subintervals at `t` in
+    /// record `i`, and their Chebyshev arguments ([`Self::segment`]'s).
+    #[inline(always)]
+    fn lane_segments(&self, i: usize, t: f64) -> ([&[[f64; 4]]; 3], [f64; 3]) {
+        let tau = self.record_offset(i, t);
+        let n = self.n_lanes;
+        let rec = i * self.subs_per_record;
+        let mut x = [0.0; 3];
+        let c = std::array::from_fn(|b| {
+            let (k, xb) = sub_argument(tau, self.bodies[b].n_sub, self.sub_s[b]);
+            x[b] = xb;
+            let base = (rec + self.sub_base[b] + k) * n;
+            &self.lanes[base..base + n]
+        });
+        (c, x)
+    }
+
+    /// `t − start of record i`, exact: both on the same binade grid, |tau| < 2^22 s.
+    #[inline(always)]
+    fn record_offset(&self, i: usize, t: f64) -> f64 {
+        let rec_start = self.start_s + i as f64 * self.record_s; // exact
+        t - rec_start
     }
 
     /// The Chebyshev segment of a body at `t` in record `i`: the X, Y and Z coefficients of its
     /// subinterval, the argument x ∈ [−1, 1] there and the subinterval length (s).
     #[inline]
-    fn segment(&self, i: usize, lay: &BodyLayout, t: f64) -> ([&[f64]; 3], f64, f64) {
-        let rec_start = self.start_s + i as f64 * self.record_s; // exact
-                                                                 // Both on the same binade grid: exact, |tau| < 2^22 s.
-        let tau = t - rec_start;
-        // Exact (a multiple of 43 200 s). Truncation is the floor below: tau ≥ 0, and a
-        // negative rounding residue saturates to 0.
-        let sub_s = self.record_s / lay.n_sub as f64;
-        let k = ((tau / sub_s) as usize).min(lay.n_sub - 1);
-        let x = 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0;
+    fn segment(&self, i: usize, body: Body, t: f64) -> ([&[f64]; 3], f64, f64) {
+        let lay = &self.bodies[body as usize];
+        let sub_s = self.sub_s[body as usize];
+        let (k, x) = sub_argument(self.record_offset(i, t), lay.n_sub, sub_s);
         let n = lay.n_coef;
         let base = i * self.record_len + lay.offset + k * 3 * n;
         let c = &self.coeffs[base..base + 3 * n];
@@ -395,9 +457,9 @@ impl Ephemeris {
         ([cx, cy, cz], x, sub_s)
     }
 
-    /// Position (km) and, when `VEL`, velocity (km/day; zero otherwise) of `body` at `t` from
-    /// record `i`. The derivative recurrence costs as much as the position's, so callers that
-    /// need positions only skip it.
+    /// Position (km) and velocity (km/day) of `body` at `t` from record `i`. The derivative
+    /// recurrence costs as much as the position's, so callers that need positions only take
+    /// [`Self::positions_in_record`].
     ///
     /// The sums are Clenshaw's, degree 0 last ([`crate::math::clenshaw3`], shared with the SPK
     /// and libration readers). Until issue 19's review this reader had its own forward
@@ -409,12 +471,9 @@ impl Ephemeris {
     /// bit-identical, the lunar CC08/CC08A positions move by at most 1.1e-7/8.7e-7 m after 7
     /// days; case 7B costs 0.8 % more instructions (callgrind, 1 800 s).
     #[inline]
-    fn eval_record<const VEL: bool>(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
-        let ([cx, cy, cz], x, sub_s) = self.segment(i, &self.bodies[body as usize], t);
+    fn eval_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
+        let ([cx, cy, cz], x, sub_s) = self.segment(i, body, t);
         let pos = crate::math::clenshaw3([cx, cy, cz], x);
-        if !VEL {
-            return (Vec3::from(pos), Vec3::zeros());
-        }
         let vel = [cx, cy, cz].map(|c| crate::math::clenshaw_derivative(c, x));
         let dxdt_per_day = 2.0 * SECONDS_PER_DAY / sub_s;
         (Vec3::from(pos), Vec3::from(vel) * dxdt_per_day)
@@ -456,9 +515,9 @@ impl Ephemeris {
     #[inline]
     pub fn geocentric_sun_moon_j2000(&self, tdb_j2000_s: f64) -> Result<SunMoon, EphemerisError> {
         let i = self.record_index(tdb_j2000_s)?;
-        let (sun_p, sun_v) = self.eval_in_record(i, Body::Sun, tdb_j2000_s);
-        let (emb_p, emb_v) = self.eval_in_record(i, Body::EarthMoonBarycenter, tdb_j2000_s);
-        let (moon_p, moon_v) = self.eval_in_record(i, Body::Moon, tdb_j2000_s);
+        let (sun_p, sun_v) = self.eval_record(i, Body::Sun, tdb_j2000_s);
+        let (emb_p, emb_v) = self.eval_record(i, Body::EarthMoonBarycenter, tdb_j2000_s);
+        let (moon_p, moon_v) = self.eval_record(i, Body::Moon, tdb_j2000_s);
         let earth_share = 1.0 / (1.0 + self.emrat);
         let earth_p = emb_p - moon_p * earth_share;
         let earth_v = emb_v - moon_v * earth_share;
@@ -469,6 +528,27 @@ impl Ephemeris {
             moon_pos_m: moon_p * KM_TO_M,
             moon_vel_m_s: moon_v * v_scale,
         })
+    }
+}
+
+/// Subinterval index and Chebyshev argument x ∈ [−1, 1] at offset `tau` (s) into a record of
+/// `n_sub` subintervals of `sub_s` s (an exact multiple of 43 200 s). Truncation is the floor:
+/// tau ≥ 0, and a negative rounding residue saturates to 0.
+#[inline(always)]
+fn sub_argument(tau: f64, n_sub: usize, sub_s: f64) -> (usize, f64) {
+    let k = ((tau / sub_s) as usize).min(n_sub - 1);
+    (k, 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0)
+}
+
+/// Whether this CPU runs AVX (x86-64; std caches the answer).
+fn avx_detected() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("avx")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
     }
 }
 
@@ -565,11 +645,11 @@ mod tests {
         for i in 1..e.n_records {
             for k in 0..8 {
                 let tb = s + i as f64 * e.record_s + k as f64 * e.record_s / 8.0;
-                let left = e.eval_in_record(if k == 0 { i - 1 } else { i }, Body::Moon, tb);
-                let right = e.eval_in_record(i, Body::Moon, tb);
+                let left = e.eval_record(if k == 0 { i - 1 } else { i }, Body::Moon, tb);
+                let right = e.eval_record(i, Body::Moon, tb);
                 worst[0] = worst[0].max((left.0 - right.0).norm() * 1e3);
-                let ls = e.eval_in_record(if k == 0 { i - 1 } else { i }, Body::Sun, tb);
-                let rs = e.eval_in_record(i, Body::Sun, tb);
+                let ls = e.eval_record(if k == 0 { i - 1 } else { i }, Body::Sun, tb);
+                let rs = e.eval_record(i, Body::Sun, tb);
                 worst[1] = worst[1].max((ls.0 - rs.0).norm() * 1e3);
             }
         }
