@@ -562,37 +562,71 @@ impl Profile {
         }
     }
 
-    /// [`Profile::temperature`] at a node whose altitude-only factors are precomputed (the
-    /// same operations in the same order, so the same value).
-    fn node_temperature(&self, node: &Node) -> f64 {
-        if node.d <= 0.0 {
-            self.tx + self.gx * node.d + self.dt * node.shape
-        } else {
-            self.tx + self.a * (self.q * node.d * node.shape).atan()
+    /// `numerator / T` at each node, [`Profile::temperature`]'s operations on the node's
+    /// precomputed factors (so the same values). In a cell wholly above Z_X the arctangents are
+    /// taken first, in a loop of their own: nothing else is live across the library calls.
+    #[inline(always)]
+    fn integrand<const N: usize>(&self, nodes: &[Node; N], side: Side) -> [f64; N] {
+        let below = |n: &Node| self.tx + self.gx * n.d + self.dt * n.shape;
+        let above = |at: f64| self.tx + self.a * at;
+        match side {
+            Side::Below => nodes.map(|n| n.numerator / below(&n)),
+            Side::Above => {
+                let mut at = nodes.map(|n| self.q * n.d * n.shape);
+                for a in &mut at {
+                    *a = a.atan();
+                }
+                std::array::from_fn(|j| nodes[j].numerator / above(at[j]))
+            }
+            Side::Mixed => nodes.map(|n| {
+                let t = if n.d <= 0.0 {
+                    below(&n)
+                } else {
+                    above((self.q * n.d * n.shape).atan())
+                };
+                n.numerator / t
+            }),
         }
     }
 }
 
-/// A quadrature node of a whole MET cell: `d = z − Z_X`, the altitude-only factor of the
-/// temperature profile (`K3 d³ + K4 d⁴` below Z_X, `1 + 4.5e-6 d^2.5` above) and the
-/// numerator of the integrand (gravity, or mean molecular mass × gravity in the barometric cell).
-#[derive(Debug, Clone, Copy)]
+/// Where a cell's nodes lie with respect to Z_X, i.e. which branch of the temperature profile
+/// each takes: all the polynomial one (`d ≤ 0`), all the arctangent one, or some of each (a
+/// truncated cell starting at Z_X whose node rounds to it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    Below,
+    Above,
+    Mixed,
+}
+
+/// Most nodes of a cell (the 6-point rule).
+const MAX_NODES: usize = 6;
+
+/// A quadrature node: `d = z − Z_X`, the altitude-only factor of the temperature profile
+/// (`K3 d³ + K4 d⁴` below Z_X, `1 + 4.5e-6 d^2.5` above) and the numerator of the integrand
+/// (gravity, or mean molecular mass × gravity in the barometric cell).
+#[derive(Debug, Clone, Copy, Default)]
 struct Node {
     d: f64,
     shape: f64,
     numerator: f64,
 }
 
-/// The nodes of one whole cell in the order [`gauss`] sums them: per weight, one node (the
-/// centre) or two (`c − h x`, `c + h x`); and the half-width `h`.
+/// The nodes of a cell's Gauss–Legendre rule in the order the rule sums them (per weight the
+/// centre, or `c − h x` then `c + h x`), the weights and the half-width `h`. Built once for the
+/// whole cells, and at each evaluation for the cell the altitude truncates.
 #[derive(Debug, Clone, Copy)]
 struct CellNodes {
-    terms: [(f64, Node, Option<Node>); 3],
-    len: usize,
+    nodes: [Node; MAX_NODES],
+    weights: [f64; 3],
+    order: usize,
+    side: Side,
     h: f64,
 }
 
 impl CellNodes {
+    #[inline]
     fn new(order: usize, lo: f64, hi: f64, numerator: impl Fn(f64) -> f64) -> Self {
         let c = 0.5 * (lo + hi);
         let h = 0.5 * (hi - lo);
@@ -615,31 +649,56 @@ impl CellNodes {
             5 => (&GL5.0, &GL5.1),
             _ => (&GL6.0, &GL6.1),
         };
-        let mut terms = [(0.0, node(c), None); 3];
-        for (t, (&x, &w)) in terms.iter_mut().zip(xs.iter().zip(ws)) {
-            *t = if x == 0.0 {
-                (w, node(c), None)
+        let mut nodes = [Node::default(); MAX_NODES];
+        let mut weights = [0.0; 3];
+        let mut j = 0;
+        for (k, (&x, &w)) in xs.iter().zip(ws).enumerate() {
+            weights[k] = w;
+            if x == 0.0 {
+                nodes[j] = node(c);
+                j += 1;
             } else {
-                (w, node(c - h * x), Some(node(c + h * x)))
-            };
+                nodes[j] = node(c - h * x);
+                nodes[j + 1] = node(c + h * x);
+                j += 2;
+            }
         }
+        let nodes_used = &nodes[..order];
+        let side = if nodes_used.iter().all(|n| n.d <= 0.0) {
+            Side::Below
+        } else if nodes_used.iter().all(|n| n.d > 0.0 || n.d.is_nan()) {
+            Side::Above
+        } else {
+            Side::Mixed
+        };
         Self {
-            terms,
-            len: xs.len(),
+            nodes,
+            weights,
+            order,
+            side,
             h,
         }
     }
 
-    /// ∫ numerator / T over the cell, as [`gauss`] computes it.
+    /// ∫ numerator / T over the cell: the rule's terms summed in its order, times h.
+    #[inline]
     fn integrate(&self, profile: &Profile) -> f64 {
-        let f = |n: &Node| n.numerator / profile.node_temperature(n);
-        let s = self.terms[..self.len]
-            .iter()
-            .map(|(w, a, b)| match b {
-                None => w * f(a),
-                Some(b) => w * (f(a) + f(b)),
-            })
-            .sum::<f64>();
+        let w = &self.weights;
+        let n = &self.nodes;
+        let s = match self.order {
+            4 => {
+                let f = profile.integrand::<4>(n[..4].try_into().unwrap(), self.side);
+                w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3])
+            }
+            5 => {
+                let f = profile.integrand::<5>(n[..5].try_into().unwrap(), self.side);
+                w[0] * f[0] + w[1] * (f[1] + f[2]) + w[2] * (f[3] + f[4])
+            }
+            _ => {
+                let f = profile.integrand(n, self.side);
+                w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3]) + w[2] * (f[4] + f[5])
+            }
+        };
         s * self.h
     }
 }
@@ -698,7 +757,9 @@ const GL6: ([f64; 3], [f64; 3]) = (
     ],
 );
 
-/// ∫ f over [lo, hi] with an n-point Gauss–Legendre rule, n ∈ {4, 5, 6}.
+/// ∫ f over [lo, hi] with an n-point Gauss–Legendre rule, n ∈ {4, 5, 6}: the rule as written
+/// (the tests check [`CellNodes::integrate`] against it).
+#[cfg(test)]
 fn gauss<F: Fn(f64) -> f64>(n: usize, lo: f64, hi: f64, f: &F) -> f64 {
     let c = 0.5 * (lo + hi);
     let h = 0.5 * (hi - lo);
@@ -733,7 +794,6 @@ const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
 /// diffusion integral from 105 km and the hydrogen one from 500 km are sums of these, so no
 /// cell is integrated twice.
 fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
-    let f = |x: f64| gravity(x) / profile.temperature(x);
     let cells = cell_nodes();
     std::array::from_fn(|i| {
         let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
@@ -742,7 +802,7 @@ fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
         } else if z >= hi {
             Some(cells[i].integrate(profile))
         } else {
-            Some(gauss(CELL_ORDER[i], lo, z, &f))
+            Some(CellNodes::new(CELL_ORDER[i], lo, z, gravity).integrate(profile))
         }
     })
 }
@@ -765,9 +825,7 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let baro = if z1 == Z_BARO {
         cell_nodes()[0].integrate(&profile)
     } else {
-        gauss(4, 90.0, z1, &|x: f64| {
-            mol_weight(x) * gravity(x) / profile.temperature(x)
-        })
+        CellNodes::new(4, 90.0, z1, |x| mol_weight(x) * gravity(x)).integrate(&profile)
     };
     let rho1 = RHO90_T90_OVER_M90 * (m1 / t1) * (-baro / R_GAS).exp();
 
@@ -1024,6 +1082,63 @@ mod tests {
                 "n={n}: {got} vs {exact}"
             );
         }
+    }
+
+    #[test]
+    fn cell_nodes_integrate_as_gauss_bit_for_bit() {
+        // Whole and truncated cells of every order, both sides of Z_X and cells ending a hair
+        // above it (their nodes round onto Z_X: the mixed case), over a range of T∞.
+        let mut tops: Vec<(usize, f64)> = Vec::new();
+        for i in 0..8 {
+            let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
+            for k in 1..=40 {
+                tops.push((i, lo + (hi - lo) * k as f64 / 40.0));
+            }
+        }
+        for ulps in 1..64u64 {
+            tops.push((2, f64::from_bits(Z_X.to_bits() + ulps)));
+        }
+        for t_inf in [500.0, 731.3, 1000.0, 1466.6, 2000.0] {
+            let p = Profile::new(t_inf);
+            for &(i, top) in &tops {
+                let lo = CELL_EDGES[i];
+                let (got, want) = if i == 0 {
+                    (
+                        CellNodes::new(4, lo, top, |x| mol_weight(x) * gravity(x)).integrate(&p),
+                        gauss(4, lo, top, &|x: f64| {
+                            mol_weight(x) * gravity(x) / p.temperature(x)
+                        }),
+                    )
+                } else {
+                    (
+                        CellNodes::new(CELL_ORDER[i], lo, top, gravity).integrate(&p),
+                        gauss(CELL_ORDER[i], lo, top, &|x: f64| {
+                            gravity(x) / p.temperature(x)
+                        }),
+                    )
+                };
+                assert_eq!(
+                    got.to_bits(),
+                    want.to_bits(),
+                    "T∞ {t_inf}, cell {i} to {top}"
+                );
+            }
+            for (i, cell) in cell_nodes().iter().enumerate() {
+                let g = CellNodes::new(CELL_ORDER[i], CELL_EDGES[i], CELL_EDGES[i + 1], |x| {
+                    if i == 0 {
+                        mol_weight(x) * gravity(x)
+                    } else {
+                        gravity(x)
+                    }
+                });
+                assert_eq!(cell.integrate(&p).to_bits(), g.integrate(&p).to_bits());
+            }
+        }
+        let mixed = (1..64u64).any(|u| {
+            let top = f64::from_bits(Z_X.to_bits() + u);
+            CellNodes::new(6, Z_X, top, gravity).side == Side::Mixed
+        });
+        assert!(mixed, "no cell with nodes on both sides of Z_X was tried");
     }
 
     #[test]
