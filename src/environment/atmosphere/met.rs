@@ -203,21 +203,38 @@ pub struct SolarAngles {
     pub semiannual_factors: [f64; 2],
 }
 
-/// The quantities of [`solar_angles`] that change only from one UTC day to the next, kept
-/// between calls by a caller that evaluates MET repeatedly ([`solar_angles_memo`]): a
-/// step-by-step run recomputes them once a day instead of once a step, with the same values.
+/// The quantities of [`solar_angles`] that change only from one UTC day to the next, and the
+/// activity terms of the exospheric temperature (functions of the model's inputs alone), kept
+/// between calls by a caller that evaluates MET repeatedly ([`solar_angles_memo`],
+/// [`MetModel::evaluate_memo`]): a step-by-step run recomputes them once a day, or once, instead
+/// of once a step, with the same values.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct MetDayMemo(Option<DayTerms>);
+pub struct MetDayMemo {
+    day: Option<DayTerms>,
+    activity: Option<(MetModel, ActivityTerms)>,
+}
+
+/// The terms of the exospheric temperature that depend on the activity inputs alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ActivityTerms {
+    /// Night-time minimum global exospheric temperature (eq. 19), K.
+    tc: f64,
+    /// Geomagnetic activity term (eqs. 21, 22), K.
+    dtg: f64,
+}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct DayTerms {
     /// Whole UTC days since 1970-01-01 of the date these terms belong to.
     day_index: f64,
-    /// Reference solar routine: Julian centuries from J1900.0 to 0h UTC, sin and cos of the
-    /// obliquity of that date.
-    t_centuries: f64,
+    /// Reference solar routine: sin and cos of the obliquity of the date, the days from
+    /// 1956-12-31 0h UTC to its 0h UTC, and the date's part of the sidereal angle,
+    /// 99.6909833 + 36000.76892 T + 0.00038708 T² degrees (T in Julian centuries from J1900.0
+    /// to 0h UTC).
     sin_eps: f64,
     cos_eps: f64,
+    days_since_1956: f64,
+    gmst_0h_deg: f64,
     day_of_year: f64,
     semiannual_factors: [f64; 2],
 }
@@ -287,10 +304,56 @@ impl MetModel {
         self.evaluate(utc_j2000_s, g.lat_rad, g.lon_rad, g.alt_m)
     }
 
+    /// [`MetModel::evaluate`] with the date's and the activity's terms taken from `memo` when
+    /// it holds them (and stored there otherwise).
+    pub fn evaluate_memo(
+        &self,
+        memo: &mut MetDayMemo,
+        utc_j2000_s: f64,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<MetState, AtmosphereError> {
+        let sun = solar_angles_memo(utc_j2000_s, self.solar_position, memo);
+        let activity = match memo.activity {
+            Some((m, a)) if m == *self => a,
+            _ => {
+                let a = self.activity_terms();
+                memo.activity = Some((*self, a));
+                a
+            }
+        };
+        self.evaluate_with_terms(&sun, activity, latitude_rad, longitude_rad, altitude_m)
+    }
+
     /// Evaluate MET with solar angles supplied by the caller.
     pub fn evaluate_with_sun(
         &self,
         sun: &SolarAngles,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<MetState, AtmosphereError> {
+        let activity = self.activity_terms();
+        self.evaluate_with_terms(sun, activity, latitude_rad, longitude_rad, altitude_m)
+    }
+
+    /// The exospheric temperature's terms of the activity inputs (eqs. 19, 21, 22).
+    fn activity_terms(&self) -> ActivityTerms {
+        // Eq. 19: night-time minimum global exospheric temperature.
+        let tc = 383.0 + 3.32 * self.f107_avg + 1.8 * (self.f107 - self.f107_avg);
+        // Eqs. 21, 22: geomagnetic activity.
+        let dtg = match self.geomagnetic {
+            GeomagneticIndex::Kp(kp) => 28.0 * kp + 0.03 * kp.exp(),
+            GeomagneticIndex::Ap(ap) => ap + 100.0 * (1.0 - (-0.08 * ap).exp()),
+        };
+        ActivityTerms { tc, dtg }
+    }
+
+    fn evaluate_with_terms(
+        &self,
+        sun: &SolarAngles,
+        activity: ActivityTerms,
         latitude_rad: f64,
         longitude_rad: f64,
         altitude_m: f64,
@@ -301,9 +364,8 @@ impl MetModel {
         }
         let hour_angle = wrap_pi(sun.greenwich_hour_angle + longitude_rad);
         let t_inf = exospheric_temperature(
-            self.f107,
+            activity,
             self.f107_avg,
-            self.geomagnetic,
             latitude_rad,
             sun.declination,
             hour_angle,
@@ -401,20 +463,18 @@ pub fn solar_angles_memo(
     let day_index = floor_f64(secs_since_1970 / SECONDS_PER_DAY);
     let fraction_of_day = (secs_since_1970 - day_index * SECONDS_PER_DAY) / SECONDS_PER_DAY;
     let jd_midnight = JD_1970 + day_index;
-    let day = match memo.0 {
+    let day = match memo.day {
         Some(d) if d.day_index == day_index => d,
         _ => {
             let d = day_terms(day_index);
-            memo.0 = Some(d);
+            memo.day = Some(d);
             d
         }
     };
     let deg = PI / 180.0;
     let (declination, greenwich_hour_angle) = match model {
         SolarPositionModel::Reference => {
-            let t = day.t_centuries;
-            // Days since 1956-12-31 0h UTC.
-            let fmjd = jd_midnight - 2_435_838.5 + fraction_of_day;
+            let fmjd = day.days_since_1956 + fraction_of_day;
             let lambda = 0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407;
             // Exactly `rem_euclid` (the argument is a few hundred radians), without `fmod`.
             let lambda = rem_euclid_exact(lambda, TAU);
@@ -422,8 +482,7 @@ pub fn solar_angles_memo(
             let declination = (sin_lambda * day.sin_eps).asin();
             let right_ascension = (day.cos_eps * sin_lambda).atan2(cos_lambda);
             let minutes = fraction_of_day * 1440.0;
-            let gmst_deg =
-                99.690_983_3 + 36_000.768_92 * t + 0.000_387_08 * t * t + 0.250_684_477 * minutes;
+            let gmst_deg = day.gmst_0h_deg + 0.250_684_477 * minutes;
             (
                 declination,
                 wrap_pi(rem_euclid_exact(gmst_deg, 360.0) * deg - right_ascension),
@@ -469,9 +528,12 @@ fn day_terms(day_index: f64) -> DayTerms {
     ];
     DayTerms {
         day_index,
-        t_centuries,
         sin_eps: eps.sin(),
         cos_eps: eps.cos(),
+        days_since_1956: jd_midnight - 2_435_838.5,
+        gmst_0h_deg: 99.690_983_3
+            + 36_000.768_92 * t_centuries
+            + 0.000_387_08 * t_centuries * t_centuries,
         day_of_year,
         semiannual_factors,
     }
@@ -479,16 +541,14 @@ fn day_terms(day_index: f64) -> DayTerms {
 
 /// Exospheric temperature (eqs. 19–25), K.
 fn exospheric_temperature(
-    f107: f64,
+    activity: ActivityTerms,
     f107_avg: f64,
-    geomagnetic: GeomagneticIndex,
     latitude: f64,
     declination: f64,
     hour_angle: f64,
     semiannual_factors: [f64; 2],
 ) -> f64 {
-    // Eq. 19: night-time minimum global exospheric temperature.
-    let tc = 383.0 + 3.32 * f107_avg + 1.8 * (f107 - f107_avg);
+    let ActivityTerms { tc, dtg } = activity;
     // Eq. 20: diurnal variation.
     const R: f64 = 0.31;
     const BETA: f64 = -0.645_771_8;
@@ -502,11 +562,6 @@ fn exospheric_temperature(
     let c_eta = pow25(eta.cos());
     let c_tau = (0.5 * tau).cos().powi(3);
     let tl = tc * (1.0 + R * (s_theta + c_tau * (c_eta - s_theta)));
-    // Eqs. 21, 22: geomagnetic activity.
-    let dtg = match geomagnetic {
-        GeomagneticIndex::Kp(kp) => 28.0 * kp + 0.03 * kp.exp(),
-        GeomagneticIndex::Ap(ap) => ap + 100.0 * (1.0 - (-0.08 * ap).exp()),
-    };
     // Eqs. 23–25: semiannual variation (its date factor from the solar angles).
     let [f0, f1] = semiannual_factors;
     let dts = 2.41 + f107_avg * f0 * f1;
@@ -1273,6 +1328,33 @@ mod tests {
                 [1, 2, 3, 364, 365],
                 "{model:?}"
             );
+        }
+    }
+
+    #[test]
+    fn evaluation_memo_gives_the_values_computed_afresh() {
+        // One memo through models changing between calls (ap, Kp, activity levels) and across
+        // midnights: every state equals a fresh evaluation.
+        let models = [
+            MetModel::new(128.8, 128.8, 15.7),
+            MetModel::new(70.0, 70.0, 0.0),
+            MetModel {
+                geomagnetic: GeomagneticIndex::Kp(3.0),
+                ..MetModel::new(250.0, 250.0, 25.0)
+            },
+        ];
+        let start = CalendarDate::NESC_EPOCH.seconds_since_j2000();
+        let mut memo = MetDayMemo::default();
+        for k in 0..3_000 {
+            let met = models[(k / 7) % models.len()];
+            let t = start + 97.0 * k as f64;
+            let (lat, lon, alt) = (
+                0.9 * (k as f64 * 0.01).sin(),
+                k as f64 * 0.03,
+                120e3 + 400.0 * k as f64,
+            );
+            let kept = met.evaluate_memo(&mut memo, t, lat, lon, alt).unwrap();
+            assert_eq!(kept, met.evaluate(t, lat, lon, alt).unwrap(), "k = {k}");
         }
     }
 

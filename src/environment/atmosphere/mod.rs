@@ -107,8 +107,8 @@ impl Atmosphere {
         match *self {
             Atmosphere::Met { f107, f107_avg, ap } => {
                 let met = MetModel::new(f107, f107_avg, ap);
-                let sun = met::solar_angles_memo(utc_j2000_s, met.solar_position, memo);
-                let s = met.evaluate_with_sun(&sun, latitude_rad, longitude_rad, altitude_m)?;
+                let s =
+                    met.evaluate_memo(memo, utc_j2000_s, latitude_rad, longitude_rad, altitude_m)?;
                 Ok(AtmosphereSample {
                     density: s.density,
                     temperature: Some(s.temperature),
