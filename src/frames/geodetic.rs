@@ -66,7 +66,9 @@ impl Ellipsoid {
     ///
     /// Norms are plain `sqrt(x² + y²)`, not `hypot`: the squares of any position this is used
     /// for (|r| < 1e150 m) cannot overflow, and `hypot`'s overflow guard costs more than the
-    /// rest of an iteration.
+    /// rest of an iteration. Inlined: for a constant ellipsoid (WGS-84) b, e² and e′² fold
+    /// into constants.
+    #[inline]
     pub fn from_fixed(&self, r: &Vec3) -> Geodetic {
         let (a, b, e2) = (self.a_m, self.b_m(), self.e2());
         let ep2 = e2 / (1.0 - e2); // second eccentricity squared
