@@ -533,10 +533,11 @@ impl Ephemeris {
 
 /// Subinterval index and Chebyshev argument x ∈ [−1, 1] at offset `tau` (s) into a record of
 /// `n_sub` subintervals of `sub_s` s (an exact multiple of 43 200 s). Truncation is the floor:
-/// tau ≥ 0, and a negative rounding residue saturates to 0.
+/// tau ≥ 0, and a negative rounding residue (or NaN) goes to 0 — the `as usize` conversion's
+/// result, through the cheaper signed one.
 #[inline(always)]
 fn sub_argument(tau: f64, n_sub: usize, sub_s: f64) -> (usize, f64) {
-    let k = ((tau / sub_s) as usize).min(n_sub - 1);
+    let k = ((tau / sub_s).max(0.0) as i64 as usize).min(n_sub - 1);
     (k, 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0)
 }
 
@@ -964,6 +965,38 @@ mod tests {
         );
         assert!(worst.0 < 55.0 && worst.1 < 2.0);
         assert!(worst.2 < 1e-15 && worst.3 < 1e-14);
+    }
+
+    #[test]
+    fn subinterval_index_is_the_unsigned_conversion() {
+        // The signed conversion after max(0) gives `as usize`'s index for every quotient:
+        // negative residues, NaN, the edges, beyond 2^63 and infinity.
+        let sub_s = 1_382_400.0;
+        let mut taus = vec![
+            -0.0,
+            0.0,
+            -1e-9,
+            -sub_s,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        taus.extend([1e19, 1e25, 9.3e18].map(|q| q * sub_s));
+        for k in 0..=8 {
+            let t = k as f64 * sub_s;
+            taus.extend([
+                t,
+                f64::from_bits(t.to_bits() + 1),
+                t - 1e-6,
+                t + 0.5 * sub_s,
+            ]);
+        }
+        for n_sub in [1, 2, 8] {
+            for &tau in &taus {
+                let (k, _) = sub_argument(tau, n_sub, sub_s);
+                assert_eq!(k, ((tau / sub_s) as usize).min(n_sub - 1), "tau {tau}");
+            }
+        }
     }
 
     #[test]
