@@ -203,21 +203,38 @@ pub struct SolarAngles {
     pub semiannual_factors: [f64; 2],
 }
 
-/// The quantities of [`solar_angles`] that change only from one UTC day to the next, kept
-/// between calls by a caller that evaluates MET repeatedly ([`solar_angles_memo`]): a
-/// step-by-step run recomputes them once a day instead of once a step, with the same values.
+/// The quantities of [`solar_angles`] that change only from one UTC day to the next, and the
+/// activity terms of the exospheric temperature (functions of the model's inputs alone), kept
+/// between calls by a caller that evaluates MET repeatedly ([`solar_angles_memo`],
+/// [`MetModel::evaluate_memo`]): a step-by-step run recomputes them once a day, or once, instead
+/// of once a step, with the same values.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct MetDayMemo(Option<DayTerms>);
+pub struct MetDayMemo {
+    day: Option<DayTerms>,
+    activity: Option<(MetModel, ActivityTerms)>,
+}
+
+/// The terms of the exospheric temperature that depend on the activity inputs alone.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ActivityTerms {
+    /// Night-time minimum global exospheric temperature (eq. 19), K.
+    tc: f64,
+    /// Geomagnetic activity term (eqs. 21, 22), K.
+    dtg: f64,
+}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct DayTerms {
     /// Whole UTC days since 1970-01-01 of the date these terms belong to.
     day_index: f64,
-    /// Reference solar routine: Julian centuries from J1900.0 to 0h UTC, sin and cos of the
-    /// obliquity of that date.
-    t_centuries: f64,
+    /// Reference solar routine: sin and cos of the obliquity of the date, the days from
+    /// 1956-12-31 0h UTC to its 0h UTC, and the date's part of the sidereal angle,
+    /// 99.6909833 + 36000.76892 T + 0.00038708 T² degrees (T in Julian centuries from J1900.0
+    /// to 0h UTC).
     sin_eps: f64,
     cos_eps: f64,
+    days_since_1956: f64,
+    gmst_0h_deg: f64,
     day_of_year: f64,
     semiannual_factors: [f64; 2],
 }
@@ -287,10 +304,56 @@ impl MetModel {
         self.evaluate(utc_j2000_s, g.lat_rad, g.lon_rad, g.alt_m)
     }
 
+    /// [`MetModel::evaluate`] with the date's and the activity's terms taken from `memo` when
+    /// it holds them (and stored there otherwise).
+    pub fn evaluate_memo(
+        &self,
+        memo: &mut MetDayMemo,
+        utc_j2000_s: f64,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<MetState, AtmosphereError> {
+        let sun = solar_angles_memo(utc_j2000_s, self.solar_position, memo);
+        let activity = match memo.activity {
+            Some((m, a)) if m == *self => a,
+            _ => {
+                let a = self.activity_terms();
+                memo.activity = Some((*self, a));
+                a
+            }
+        };
+        self.evaluate_with_terms(&sun, activity, latitude_rad, longitude_rad, altitude_m)
+    }
+
     /// Evaluate MET with solar angles supplied by the caller.
     pub fn evaluate_with_sun(
         &self,
         sun: &SolarAngles,
+        latitude_rad: f64,
+        longitude_rad: f64,
+        altitude_m: f64,
+    ) -> Result<MetState, AtmosphereError> {
+        let activity = self.activity_terms();
+        self.evaluate_with_terms(sun, activity, latitude_rad, longitude_rad, altitude_m)
+    }
+
+    /// The exospheric temperature's terms of the activity inputs (eqs. 19, 21, 22).
+    fn activity_terms(&self) -> ActivityTerms {
+        // Eq. 19: night-time minimum global exospheric temperature.
+        let tc = 383.0 + 3.32 * self.f107_avg + 1.8 * (self.f107 - self.f107_avg);
+        // Eqs. 21, 22: geomagnetic activity.
+        let dtg = match self.geomagnetic {
+            GeomagneticIndex::Kp(kp) => 28.0 * kp + 0.03 * kp.exp(),
+            GeomagneticIndex::Ap(ap) => ap + 100.0 * (1.0 - (-0.08 * ap).exp()),
+        };
+        ActivityTerms { tc, dtg }
+    }
+
+    fn evaluate_with_terms(
+        &self,
+        sun: &SolarAngles,
+        activity: ActivityTerms,
         latitude_rad: f64,
         longitude_rad: f64,
         altitude_m: f64,
@@ -301,9 +364,8 @@ impl MetModel {
         }
         let hour_angle = wrap_pi(sun.greenwich_hour_angle + longitude_rad);
         let t_inf = exospheric_temperature(
-            self.f107,
+            activity,
             self.f107_avg,
-            self.geomagnetic,
             latitude_rad,
             sun.declination,
             hour_angle,
@@ -401,20 +463,18 @@ pub fn solar_angles_memo(
     let day_index = floor_f64(secs_since_1970 / SECONDS_PER_DAY);
     let fraction_of_day = (secs_since_1970 - day_index * SECONDS_PER_DAY) / SECONDS_PER_DAY;
     let jd_midnight = JD_1970 + day_index;
-    let day = match memo.0 {
+    let day = match memo.day {
         Some(d) if d.day_index == day_index => d,
         _ => {
             let d = day_terms(day_index);
-            memo.0 = Some(d);
+            memo.day = Some(d);
             d
         }
     };
     let deg = PI / 180.0;
     let (declination, greenwich_hour_angle) = match model {
         SolarPositionModel::Reference => {
-            let t = day.t_centuries;
-            // Days since 1956-12-31 0h UTC.
-            let fmjd = jd_midnight - 2_435_838.5 + fraction_of_day;
+            let fmjd = day.days_since_1956 + fraction_of_day;
             let lambda = 0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407;
             // Exactly `rem_euclid` (the argument is a few hundred radians), without `fmod`.
             let lambda = rem_euclid_exact(lambda, TAU);
@@ -422,8 +482,7 @@ pub fn solar_angles_memo(
             let declination = (sin_lambda * day.sin_eps).asin();
             let right_ascension = (day.cos_eps * sin_lambda).atan2(cos_lambda);
             let minutes = fraction_of_day * 1440.0;
-            let gmst_deg =
-                99.690_983_3 + 36_000.768_92 * t + 0.000_387_08 * t * t + 0.250_684_477 * minutes;
+            let gmst_deg = day.gmst_0h_deg + 0.250_684_477 * minutes;
             (
                 declination,
                 wrap_pi(rem_euclid_exact(gmst_deg, 360.0) * deg - right_ascension),
@@ -469,9 +528,12 @@ fn day_terms(day_index: f64) -> DayTerms {
     ];
     DayTerms {
         day_index,
-        t_centuries,
         sin_eps: eps.sin(),
         cos_eps: eps.cos(),
+        days_since_1956: jd_midnight - 2_435_838.5,
+        gmst_0h_deg: 99.690_983_3
+            + 36_000.768_92 * t_centuries
+            + 0.000_387_08 * t_centuries * t_centuries,
         day_of_year,
         semiannual_factors,
     }
@@ -479,16 +541,14 @@ fn day_terms(day_index: f64) -> DayTerms {
 
 /// Exospheric temperature (eqs. 19–25), K.
 fn exospheric_temperature(
-    f107: f64,
+    activity: ActivityTerms,
     f107_avg: f64,
-    geomagnetic: GeomagneticIndex,
     latitude: f64,
     declination: f64,
     hour_angle: f64,
     semiannual_factors: [f64; 2],
 ) -> f64 {
-    // Eq. 19: night-time minimum global exospheric temperature.
-    let tc = 383.0 + 3.32 * f107_avg + 1.8 * (f107 - f107_avg);
+    let ActivityTerms { tc, dtg } = activity;
     // Eq. 20: diurnal variation.
     const R: f64 = 0.31;
     const BETA: f64 = -0.645_771_8;
@@ -502,11 +562,6 @@ fn exospheric_temperature(
     let c_eta = pow25(eta.cos());
     let c_tau = (0.5 * tau).cos().powi(3);
     let tl = tc * (1.0 + R * (s_theta + c_tau * (c_eta - s_theta)));
-    // Eqs. 21, 22: geomagnetic activity.
-    let dtg = match geomagnetic {
-        GeomagneticIndex::Kp(kp) => 28.0 * kp + 0.03 * kp.exp(),
-        GeomagneticIndex::Ap(ap) => ap + 100.0 * (1.0 - (-0.08 * ap).exp()),
-    };
     // Eqs. 23–25: semiannual variation (its date factor from the solar angles).
     let [f0, f1] = semiannual_factors;
     let dts = 2.41 + f107_avg * f0 * f1;
@@ -562,37 +617,71 @@ impl Profile {
         }
     }
 
-    /// [`Profile::temperature`] at a node whose altitude-only factors are precomputed (the
-    /// same operations in the same order, so the same value).
-    fn node_temperature(&self, node: &Node) -> f64 {
-        if node.d <= 0.0 {
-            self.tx + self.gx * node.d + self.dt * node.shape
-        } else {
-            self.tx + self.a * (self.q * node.d * node.shape).atan()
+    /// `numerator / T` at each node, [`Profile::temperature`]'s operations on the node's
+    /// precomputed factors (so the same values). In a cell wholly above Z_X the arctangents are
+    /// taken first, in a loop of their own: nothing else is live across the library calls.
+    #[inline(always)]
+    fn integrand<const N: usize>(&self, nodes: &[Node; N], side: Side) -> [f64; N] {
+        let below = |n: &Node| self.tx + self.gx * n.d + self.dt * n.shape;
+        let above = |at: f64| self.tx + self.a * at;
+        match side {
+            Side::Below => nodes.map(|n| n.numerator / below(&n)),
+            Side::Above => {
+                let mut at = nodes.map(|n| self.q * n.d * n.shape);
+                for a in &mut at {
+                    *a = a.atan();
+                }
+                std::array::from_fn(|j| nodes[j].numerator / above(at[j]))
+            }
+            Side::Mixed => nodes.map(|n| {
+                let t = if n.d <= 0.0 {
+                    below(&n)
+                } else {
+                    above((self.q * n.d * n.shape).atan())
+                };
+                n.numerator / t
+            }),
         }
     }
 }
 
-/// A quadrature node of a whole MET cell: `d = z − Z_X`, the altitude-only factor of the
-/// temperature profile (`K3 d³ + K4 d⁴` below Z_X, `1 + 4.5e-6 d^2.5` above) and the
-/// numerator of the integrand (gravity, or mean molecular mass × gravity in the barometric cell).
-#[derive(Debug, Clone, Copy)]
+/// Where a cell's nodes lie with respect to Z_X, i.e. which branch of the temperature profile
+/// each takes: all the polynomial one (`d ≤ 0`), all the arctangent one, or some of each (a
+/// truncated cell starting at Z_X whose node rounds to it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Side {
+    Below,
+    Above,
+    Mixed,
+}
+
+/// Most nodes of a cell (the 6-point rule).
+const MAX_NODES: usize = 6;
+
+/// A quadrature node: `d = z − Z_X`, the altitude-only factor of the temperature profile
+/// (`K3 d³ + K4 d⁴` below Z_X, `1 + 4.5e-6 d^2.5` above) and the numerator of the integrand
+/// (gravity, or mean molecular mass × gravity in the barometric cell).
+#[derive(Debug, Clone, Copy, Default)]
 struct Node {
     d: f64,
     shape: f64,
     numerator: f64,
 }
 
-/// The nodes of one whole cell in the order [`gauss`] sums them: per weight, one node (the
-/// centre) or two (`c − h x`, `c + h x`); and the half-width `h`.
+/// The nodes of a cell's Gauss–Legendre rule in the order the rule sums them (per weight the
+/// centre, or `c − h x` then `c + h x`), the weights and the half-width `h`. Built once for the
+/// whole cells, and at each evaluation for the cell the altitude truncates.
 #[derive(Debug, Clone, Copy)]
 struct CellNodes {
-    terms: [(f64, Node, Option<Node>); 3],
-    len: usize,
+    nodes: [Node; MAX_NODES],
+    weights: [f64; 3],
+    order: usize,
+    side: Side,
     h: f64,
 }
 
 impl CellNodes {
+    #[inline]
     fn new(order: usize, lo: f64, hi: f64, numerator: impl Fn(f64) -> f64) -> Self {
         let c = 0.5 * (lo + hi);
         let h = 0.5 * (hi - lo);
@@ -615,31 +704,56 @@ impl CellNodes {
             5 => (&GL5.0, &GL5.1),
             _ => (&GL6.0, &GL6.1),
         };
-        let mut terms = [(0.0, node(c), None); 3];
-        for (t, (&x, &w)) in terms.iter_mut().zip(xs.iter().zip(ws)) {
-            *t = if x == 0.0 {
-                (w, node(c), None)
+        let mut nodes = [Node::default(); MAX_NODES];
+        let mut weights = [0.0; 3];
+        let mut j = 0;
+        for (k, (&x, &w)) in xs.iter().zip(ws).enumerate() {
+            weights[k] = w;
+            if x == 0.0 {
+                nodes[j] = node(c);
+                j += 1;
             } else {
-                (w, node(c - h * x), Some(node(c + h * x)))
-            };
+                nodes[j] = node(c - h * x);
+                nodes[j + 1] = node(c + h * x);
+                j += 2;
+            }
         }
+        let nodes_used = &nodes[..order];
+        let side = if nodes_used.iter().all(|n| n.d <= 0.0) {
+            Side::Below
+        } else if nodes_used.iter().all(|n| n.d > 0.0 || n.d.is_nan()) {
+            Side::Above
+        } else {
+            Side::Mixed
+        };
         Self {
-            terms,
-            len: xs.len(),
+            nodes,
+            weights,
+            order,
+            side,
             h,
         }
     }
 
-    /// ∫ numerator / T over the cell, as [`gauss`] computes it.
+    /// ∫ numerator / T over the cell: the rule's terms summed in its order, times h.
+    #[inline]
     fn integrate(&self, profile: &Profile) -> f64 {
-        let f = |n: &Node| n.numerator / profile.node_temperature(n);
-        let s = self.terms[..self.len]
-            .iter()
-            .map(|(w, a, b)| match b {
-                None => w * f(a),
-                Some(b) => w * (f(a) + f(b)),
-            })
-            .sum::<f64>();
+        let w = &self.weights;
+        let n = &self.nodes;
+        let s = match self.order {
+            4 => {
+                let f = profile.integrand::<4>(n[..4].try_into().unwrap(), self.side);
+                w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3])
+            }
+            5 => {
+                let f = profile.integrand::<5>(n[..5].try_into().unwrap(), self.side);
+                w[0] * f[0] + w[1] * (f[1] + f[2]) + w[2] * (f[3] + f[4])
+            }
+            _ => {
+                let f = profile.integrand(n, self.side);
+                w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3]) + w[2] * (f[4] + f[5])
+            }
+        };
         s * self.h
     }
 }
@@ -698,7 +812,9 @@ const GL6: ([f64; 3], [f64; 3]) = (
     ],
 );
 
-/// ∫ f over [lo, hi] with an n-point Gauss–Legendre rule, n ∈ {4, 5, 6}.
+/// ∫ f over [lo, hi] with an n-point Gauss–Legendre rule, n ∈ {4, 5, 6}: the rule as written
+/// (the tests check [`CellNodes::integrate`] against it).
+#[cfg(test)]
 fn gauss<F: Fn(f64) -> f64>(n: usize, lo: f64, hi: f64, f: &F) -> f64 {
     let c = 0.5 * (lo + hi);
     let h = 0.5 * (hi - lo);
@@ -733,7 +849,6 @@ const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
 /// diffusion integral from 105 km and the hydrogen one from 500 km are sums of these, so no
 /// cell is integrated twice.
 fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
-    let f = |x: f64| gravity(x) / profile.temperature(x);
     let cells = cell_nodes();
     std::array::from_fn(|i| {
         let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
@@ -742,7 +857,7 @@ fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
         } else if z >= hi {
             Some(cells[i].integrate(profile))
         } else {
-            Some(gauss(CELL_ORDER[i], lo, z, &f))
+            Some(CellNodes::new(CELL_ORDER[i], lo, z, gravity).integrate(profile))
         }
     })
 }
@@ -765,9 +880,7 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let baro = if z1 == Z_BARO {
         cell_nodes()[0].integrate(&profile)
     } else {
-        gauss(4, 90.0, z1, &|x: f64| {
-            mol_weight(x) * gravity(x) / profile.temperature(x)
-        })
+        CellNodes::new(4, 90.0, z1, |x| mol_weight(x) * gravity(x)).integrate(&profile)
     };
     let rho1 = RHO90_T90_OVER_M90 * (m1 / t1) * (-baro / R_GAS).exp();
 
@@ -1027,6 +1140,63 @@ mod tests {
     }
 
     #[test]
+    fn cell_nodes_integrate_as_gauss_bit_for_bit() {
+        // Whole and truncated cells of every order, both sides of Z_X and cells ending a hair
+        // above it (their nodes round onto Z_X: the mixed case), over a range of T∞.
+        let mut tops: Vec<(usize, f64)> = Vec::new();
+        for i in 0..8 {
+            let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
+            for k in 1..=40 {
+                tops.push((i, lo + (hi - lo) * k as f64 / 40.0));
+            }
+        }
+        for ulps in 1..64u64 {
+            tops.push((2, f64::from_bits(Z_X.to_bits() + ulps)));
+        }
+        for t_inf in [500.0, 731.3, 1000.0, 1466.6, 2000.0] {
+            let p = Profile::new(t_inf);
+            for &(i, top) in &tops {
+                let lo = CELL_EDGES[i];
+                let (got, want) = if i == 0 {
+                    (
+                        CellNodes::new(4, lo, top, |x| mol_weight(x) * gravity(x)).integrate(&p),
+                        gauss(4, lo, top, &|x: f64| {
+                            mol_weight(x) * gravity(x) / p.temperature(x)
+                        }),
+                    )
+                } else {
+                    (
+                        CellNodes::new(CELL_ORDER[i], lo, top, gravity).integrate(&p),
+                        gauss(CELL_ORDER[i], lo, top, &|x: f64| {
+                            gravity(x) / p.temperature(x)
+                        }),
+                    )
+                };
+                assert_eq!(
+                    got.to_bits(),
+                    want.to_bits(),
+                    "T∞ {t_inf}, cell {i} to {top}"
+                );
+            }
+            for (i, cell) in cell_nodes().iter().enumerate() {
+                let g = CellNodes::new(CELL_ORDER[i], CELL_EDGES[i], CELL_EDGES[i + 1], |x| {
+                    if i == 0 {
+                        mol_weight(x) * gravity(x)
+                    } else {
+                        gravity(x)
+                    }
+                });
+                assert_eq!(cell.integrate(&p).to_bits(), g.integrate(&p).to_bits());
+            }
+        }
+        let mixed = (1..64u64).any(|u| {
+            let top = f64::from_bits(Z_X.to_bits() + u);
+            CellNodes::new(6, Z_X, top, gravity).side == Side::Mixed
+        });
+        assert!(mixed, "no cell with nodes on both sides of Z_X was tried");
+    }
+
+    #[test]
     fn temperature_profile_boundaries() {
         let p = Profile::new(1000.0);
         assert!((p.temperature(90.0) - T_90).abs() < 1e-10);
@@ -1158,6 +1328,33 @@ mod tests {
                 [1, 2, 3, 364, 365],
                 "{model:?}"
             );
+        }
+    }
+
+    #[test]
+    fn evaluation_memo_gives_the_values_computed_afresh() {
+        // One memo through models changing between calls (ap, Kp, activity levels) and across
+        // midnights: every state equals a fresh evaluation.
+        let models = [
+            MetModel::new(128.8, 128.8, 15.7),
+            MetModel::new(70.0, 70.0, 0.0),
+            MetModel {
+                geomagnetic: GeomagneticIndex::Kp(3.0),
+                ..MetModel::new(250.0, 250.0, 25.0)
+            },
+        ];
+        let start = CalendarDate::NESC_EPOCH.seconds_since_j2000();
+        let mut memo = MetDayMemo::default();
+        for k in 0..3_000 {
+            let met = models[(k / 7) % models.len()];
+            let t = start + 97.0 * k as f64;
+            let (lat, lon, alt) = (
+                0.9 * (k as f64 * 0.01).sin(),
+                k as f64 * 0.03,
+                120e3 + 400.0 * k as f64,
+            );
+            let kept = met.evaluate_memo(&mut memo, t, lat, lon, alt).unwrap();
+            assert_eq!(kept, met.evaluate(t, lat, lon, alt).unwrap(), "k = {k}");
         }
     }
 
