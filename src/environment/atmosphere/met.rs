@@ -310,9 +310,7 @@ impl MetModel {
         &self,
         memo: &mut MetDayMemo,
         utc_j2000_s: f64,
-        latitude_rad: f64,
-        longitude_rad: f64,
-        altitude_m: f64,
+        at: &Geodetic,
     ) -> Result<MetState, AtmosphereError> {
         let sun = solar_angles_memo(utc_j2000_s, self.solar_position, memo);
         let activity = match memo.activity {
@@ -323,7 +321,7 @@ impl MetModel {
                 a
             }
         };
-        self.evaluate_with_terms(&sun, activity, latitude_rad, longitude_rad, altitude_m)
+        self.evaluate_with_terms(&sun, activity, at.lat_rad, at.lon_rad, at.alt_m)
     }
 
     /// Evaluate MET with solar angles supplied by the caller.
@@ -1348,13 +1346,13 @@ mod tests {
         for k in 0..3_000 {
             let met = models[(k / 7) % models.len()];
             let t = start + 97.0 * k as f64;
-            let (lat, lon, alt) = (
-                0.9 * (k as f64 * 0.01).sin(),
-                k as f64 * 0.03,
-                120e3 + 400.0 * k as f64,
-            );
-            let kept = met.evaluate_memo(&mut memo, t, lat, lon, alt).unwrap();
-            assert_eq!(kept, met.evaluate(t, lat, lon, alt).unwrap(), "k = {k}");
+            let at = Geodetic {
+                lat_rad: 0.9 * (k as f64 * 0.01).sin(),
+                lon_rad: k as f64 * 0.03,
+                alt_m: 120e3 + 400.0 * k as f64,
+            };
+            let kept = met.evaluate_memo(&mut memo, t, &at).unwrap();
+            assert_eq!(kept, met.evaluate_geodetic(t, &at).unwrap(), "k = {k}");
         }
     }
 

@@ -107,8 +107,12 @@ impl Atmosphere {
         match *self {
             Atmosphere::Met { f107, f107_avg, ap } => {
                 let met = MetModel::new(f107, f107_avg, ap);
-                let s =
-                    met.evaluate_memo(memo, utc_j2000_s, latitude_rad, longitude_rad, altitude_m)?;
+                let at = crate::frames::geodetic::Geodetic {
+                    lat_rad: latitude_rad,
+                    lon_rad: longitude_rad,
+                    alt_m: altitude_m,
+                };
+                let s = met.evaluate_memo(memo, utc_j2000_s, &at)?;
                 Ok(AtmosphereSample {
                     density: s.density,
                     temperature: Some(s.temperature),
