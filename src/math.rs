@@ -272,6 +272,29 @@ pub fn clenshaw3(c: [&[f64]; 3], x: f64) -> [f64; 3] {
     ]
 }
 
+/// The x86-64 vector extensions the run-time-dispatched kernels are compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Simd {
+    Avx,
+    Avx2,
+}
+
+/// Whether this CPU runs `level` (always false off x86-64; std caches the detection).
+pub fn cpu_has(level: Simd) -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        match level {
+            Simd::Avx => std::arch::is_x86_feature_detected!("avx"),
+            Simd::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        let _ = level;
+        false
+    }
+}
+
 /// [`clenshaw3`] of three vectors' X, Y, Z series, each vector with its own argument `x[v]`,
 /// from a lane layout: `c[v][k]` holds degree k's coefficients `[x, y, z, 0]`. Every lane is
 /// [`clenshaw3`]'s operations in its order, so each of the first three lanes is its result bit
@@ -488,7 +511,7 @@ mod tests {
             let c = [&lanes[0][..], &lanes[1][..], &lanes[2][..]];
             let mut kernels = vec![clenshaw_lanes3(c, x)];
             #[cfg(target_arch = "x86_64")]
-            if std::arch::is_x86_feature_detected!("avx") {
+            if cpu_has(Simd::Avx) {
                 // SAFETY: AVX is present.
                 kernels.push(unsafe { clenshaw_lanes3_avx(c, x) });
             }

@@ -295,7 +295,7 @@ impl Ephemeris {
             n_lanes,
             sub_base,
             subs_per_record,
-            avx: avx_detected(),
+            avx: crate::math::cpu_has(crate::math::Simd::Avx),
         })
     }
 
@@ -539,18 +539,6 @@ impl Ephemeris {
 fn sub_argument(tau: f64, n_sub: usize, sub_s: f64) -> (usize, f64) {
     let k = ((tau / sub_s).max(0.0) as i64 as usize).min(n_sub - 1);
     (k, 2.0 * (tau - k as f64 * sub_s) / sub_s - 1.0)
-}
-
-/// Whether this CPU runs AVX (x86-64; std caches the answer).
-fn avx_detected() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
-    }
 }
 
 #[cfg(test)]

@@ -709,9 +709,9 @@ impl Simulation {
     }
 
     /// [`Self::step_context`] into `self.ctx`, with the warning returned rather than recorded
-    /// (the memos are updated: they hold pure functions of time). `earth_from_memo`: take the Earth attitude
-    /// at `t` from the derivative memo when it holds it (the previous step's last derivative
-    /// call was at `t`).
+    /// (the memos are updated: they hold pure functions of time). `earth_from_memo`: take the
+    /// Earth attitude at `t` from the derivative memo when it holds it (the previous step's
+    /// last derivative call was at `t`).
     fn context_with(
         &mut self,
         t: f64,

@@ -244,7 +244,7 @@ impl SphericalHarmonicGravity {
             coef,
             diag,
             p: vec![0.0; (mmax + 3) * nn],
-            avx2: avx2_detected(),
+            avx2: crate::math::cpu_has(crate::math::Simd::Avx2),
             #[cfg(target_arch = "x86_64")]
             rows,
         })
@@ -365,7 +365,7 @@ impl SphericalHarmonicGravity {
             ("sized", self.sized::<GRAD>(r_m)),
         ];
         #[cfg(target_arch = "x86_64")]
-        if avx2_detected() {
+        if crate::math::cpu_has(crate::math::Simd::Avx2) {
             // SAFETY: AVX2 is present.
             unsafe {
                 out.push(("general avx2", self.general_avx2::<GRAD>(r_m)));
@@ -769,17 +769,5 @@ mod lanes {
             }
         }
         (g.p2, g.p1) = (g.p1, p);
-    }
-}
-
-/// Whether this CPU runs AVX2 (x86-64; std caches the answer).
-fn avx2_detected() -> bool {
-    #[cfg(target_arch = "x86_64")]
-    {
-        std::arch::is_x86_feature_detected!("avx2")
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        false
     }
 }

@@ -386,7 +386,7 @@ fn every_kernel_copy_is_bit_identical() {
 /// radii from the reference radius out to 20 of them.
 #[test]
 fn row_kernel_is_bit_identical_to_general() {
-    if !cfg!(target_arch = "x86_64") || !std::arch::is_x86_feature_detected!("avx2") {
+    if !crate::math::cpu_has(crate::math::Simd::Avx2) {
         return;
     }
     let load = |f: &str| {
