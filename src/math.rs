@@ -10,6 +10,9 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+mod atan;
+pub use atan::{atan, atan_n, atan_slice};
+
 pub type Vec3 = Vector3<f64>;
 pub type Mat3 = Matrix3<f64>;
 
@@ -277,6 +280,8 @@ pub fn clenshaw3(c: [&[f64]; 3], x: f64) -> [f64; 3] {
 pub enum Simd {
     Avx,
     Avx2,
+    /// AVX2 with the fused multiply-add (the arctangent's lanes).
+    Avx2Fma,
 }
 
 /// Whether this CPU runs `level` (always false off x86-64; std caches the detection).
@@ -286,6 +291,10 @@ pub fn cpu_has(level: Simd) -> bool {
         match level {
             Simd::Avx => std::arch::is_x86_feature_detected!("avx"),
             Simd::Avx2 => std::arch::is_x86_feature_detected!("avx2"),
+            Simd::Avx2Fma => {
+                std::arch::is_x86_feature_detected!("avx2")
+                    && std::arch::is_x86_feature_detected!("fma")
+            }
         }
     }
     #[cfg(not(target_arch = "x86_64"))]

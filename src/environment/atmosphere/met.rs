@@ -39,7 +39,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 use super::AtmosphereError;
 use crate::frames::geodetic::Geodetic;
 use crate::frames::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
-use crate::math::{floor_f64, rem_euclid_exact, wrap_pi};
+use crate::math::{self, floor_f64, rem_euclid_exact, wrap_pi};
 
 /// Lowest altitude of the model, m.
 pub const MET_MIN_ALTITUDE_M: f64 = 90_000.0;
@@ -611,13 +611,13 @@ impl Profile {
         } else {
             // Eq. 18.
             let d25 = d * d * d.sqrt();
-            self.tx + self.a * (self.q * d * (1.0 + 4.5e-6 * d25)).atan()
+            self.tx + self.a * math::atan(self.q * d * (1.0 + 4.5e-6 * d25))
         }
     }
 
     /// `numerator / T` at each node, [`Profile::temperature`]'s operations on the node's
     /// precomputed factors (so the same values). In a cell wholly above Z_X the arctangents are
-    /// taken first, in a loop of their own: nothing else is live across the library calls.
+    /// taken first, all together (four to a vector where the CPU allows, the same values).
     #[inline(always)]
     fn integrand<const N: usize>(&self, nodes: &[Node; N], side: Side) -> [f64; N] {
         let below = |n: &Node| self.tx + self.gx * n.d + self.dt * n.shape;
@@ -625,21 +625,49 @@ impl Profile {
         match side {
             Side::Below => nodes.map(|n| n.numerator / below(&n)),
             Side::Above => {
-                let mut at = nodes.map(|n| self.q * n.d * n.shape);
-                for a in &mut at {
-                    *a = a.atan();
-                }
+                let at = math::atan_n(nodes.map(|n| self.q * n.d * n.shape));
                 std::array::from_fn(|j| nodes[j].numerator / above(at[j]))
             }
             Side::Mixed => nodes.map(|n| {
                 let t = if n.d <= 0.0 {
                     below(&n)
                 } else {
-                    above((self.q * n.d * n.shape).atan())
+                    above(math::atan(self.q * n.d * n.shape))
                 };
                 n.numerator / t
             }),
         }
+    }
+}
+
+impl Profile {
+    /// [`CellNodes::integrate`] of each cell, bit for bit, with the arctangents of all the
+    /// cells wholly above Z_X taken in one pass (independent lanes, so the vector unit runs
+    /// them back to back instead of one cell's latency at a time).
+    fn integrate_cells(&self, cells: &[Option<&CellNodes>; 8]) -> [Option<f64>; 8] {
+        let mut args = [0.0; 8 * MAX_NODES];
+        let mut len = 0;
+        for c in cells.iter().flatten().filter(|c| c.side == Side::Above) {
+            for n in &c.nodes[..c.order] {
+                args[len] = self.q * n.d * n.shape;
+                len += 1;
+            }
+        }
+        math::atan_slice(&mut args[..len]);
+        let mut next = 0;
+        cells.map(|c| {
+            c.map(|c| {
+                if c.side != Side::Above {
+                    return c.integrate(self);
+                }
+                let mut f = [0.0; MAX_NODES];
+                for (j, n) in c.nodes[..c.order].iter().enumerate() {
+                    f[j] = n.numerator / (self.tx + self.a * args[next + j]);
+                }
+                next += c.order;
+                c.rule_sum(&f)
+            })
+        })
     }
 }
 
@@ -736,21 +764,26 @@ impl CellNodes {
     /// ∫ numerator / T over the cell: the rule's terms summed in its order, times h.
     #[inline]
     fn integrate(&self, profile: &Profile) -> f64 {
-        let w = &self.weights;
         let n = &self.nodes;
+        let mut f = [0.0; MAX_NODES];
+        match self.order {
+            4 => f[..4]
+                .copy_from_slice(&profile.integrand::<4>(n[..4].try_into().unwrap(), self.side)),
+            5 => f[..5]
+                .copy_from_slice(&profile.integrand::<5>(n[..5].try_into().unwrap(), self.side)),
+            _ => f = profile.integrand(n, self.side),
+        }
+        self.rule_sum(&f)
+    }
+
+    /// The rule's weighted sum of the integrand values `f` at the nodes, times h.
+    #[inline(always)]
+    fn rule_sum(&self, f: &[f64; MAX_NODES]) -> f64 {
+        let w = &self.weights;
         let s = match self.order {
-            4 => {
-                let f = profile.integrand::<4>(n[..4].try_into().unwrap(), self.side);
-                w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3])
-            }
-            5 => {
-                let f = profile.integrand::<5>(n[..5].try_into().unwrap(), self.side);
-                w[0] * f[0] + w[1] * (f[1] + f[2]) + w[2] * (f[3] + f[4])
-            }
-            _ => {
-                let f = profile.integrand(n, self.side);
-                w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3]) + w[2] * (f[4] + f[5])
-            }
+            4 => w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3]),
+            5 => w[0] * f[0] + w[1] * (f[1] + f[2]) + w[2] * (f[3] + f[4]),
+            _ => w[0] * (f[0] + f[1]) + w[1] * (f[2] + f[3]) + w[2] * (f[4] + f[5]),
         };
         s * self.h
     }
@@ -848,16 +881,20 @@ const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
 /// cell is integrated twice.
 fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
     let cells = cell_nodes();
-    std::array::from_fn(|i| {
-        let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
-        if i == 0 || lo >= z {
+    let (lo, hi) = (&CELL_EDGES[..8], &CELL_EDGES[1..]);
+    let truncated = (1..8)
+        .find(|&i| lo[i] < z && z < hi[i])
+        .map(|i| CellNodes::new(CELL_ORDER[i], lo[i], z, gravity));
+    let used: [Option<&CellNodes>; 8] = std::array::from_fn(|i| {
+        if i == 0 || lo[i] >= z {
             None
-        } else if z >= hi {
-            Some(cells[i].integrate(profile))
+        } else if z >= hi[i] {
+            Some(&cells[i])
         } else {
-            Some(CellNodes::new(CELL_ORDER[i], lo, z, gravity).integrate(profile))
+            truncated.as_ref()
         }
-    })
+    });
+    profile.integrate_cells(&used)
 }
 
 /// ∫ g/T dz from `CELL_EDGES[first]` to `z`: the cells' integrals summed in altitude order.
