@@ -156,6 +156,15 @@ pub fn atan(x: f64) -> f64 {
 #[inline]
 pub fn atan_n<const N: usize>(x: [f64; N]) -> [f64; N] {
     #[cfg(target_arch = "x86_64")]
+    if N < 4 && super::cpu_has(super::Simd::Avx2Fma) {
+        // One padded group: the fused multiply-adds as instructions rather than calls.
+        let mut lanes = [0.0; 4];
+        lanes[..N].copy_from_slice(&x);
+        // SAFETY: AVX2 and FMA are present (checked above); four lanes in and out.
+        unsafe { atan4_avx2(lanes.as_ptr(), lanes.as_mut_ptr()) };
+        return std::array::from_fn(|j| lanes[j]);
+    }
+    #[cfg(target_arch = "x86_64")]
     if N >= 4 && super::cpu_has(super::Simd::Avx2Fma) {
         let mut out = [0.0; N];
         let mut start = 0;
@@ -175,24 +184,31 @@ pub fn atan_n<const N: usize>(x: [f64; N]) -> [f64; N] {
 /// FMA (the groups are independent, so they overlap in the pipeline).
 #[inline]
 pub fn atan_slice(x: &mut [f64]) {
-    let mut done = 0;
     #[cfg(target_arch = "x86_64")]
-    if x.len() >= 4 && super::cpu_has(super::Simd::Avx2Fma) {
+    if super::cpu_has(super::Simd::Avx2Fma) {
         // SAFETY: AVX2 and FMA are present (checked above).
         unsafe { atan_groups_avx2(x) };
-        done = x.len() - x.len() % 4;
+        return;
     }
-    for v in &mut x[done..] {
+    for v in x {
         *v = atan(*v);
     }
 }
 
-/// The whole groups of four of `x`, in place.
+/// `x` in place, four at a time; the last group padded.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn atan_groups_avx2(x: &mut [f64]) {
-    for g in x.chunks_exact_mut(4) {
+    let mut groups = x.chunks_exact_mut(4);
+    for g in &mut groups {
         atan4_avx2(g.as_ptr(), g.as_mut_ptr());
+    }
+    let rest = groups.into_remainder();
+    if !rest.is_empty() {
+        let mut lanes = [0.0; 4];
+        lanes[..rest.len()].copy_from_slice(rest);
+        atan4_avx2(lanes.as_ptr(), lanes.as_mut_ptr());
+        rest.copy_from_slice(&lanes[..rest.len()]);
     }
 }
 
@@ -375,6 +391,13 @@ mod tests {
             let v = atan_n(x);
             for j in 0..6 {
                 assert_eq!(v[j].to_bits(), atan(x[j]).to_bits(), "{:e}", x[j]);
+            }
+            let x1 = [w[0]];
+            assert_eq!(atan_n(x1)[0].to_bits(), atan(w[0]).to_bits());
+            let x3: [f64; 3] = w[..3].try_into().unwrap();
+            let v3 = atan_n(x3);
+            for j in 0..3 {
+                assert_eq!(v3[j].to_bits(), atan(x3[j]).to_bits());
             }
             let x5: [f64; 5] = w[..5].try_into().unwrap();
             let v5 = atan_n(x5);

@@ -611,7 +611,7 @@ impl Profile {
         } else {
             // Eq. 18.
             let d25 = d * d * d.sqrt();
-            self.tx + self.a * math::atan(self.q * d * (1.0 + 4.5e-6 * d25))
+            self.tx + self.a * math::atan_n([self.q * d * (1.0 + 4.5e-6 * d25)])[0]
         }
     }
 
@@ -632,7 +632,7 @@ impl Profile {
                 let t = if n.d <= 0.0 {
                     below(&n)
                 } else {
-                    above(math::atan(self.q * n.d * n.shape))
+                    above(math::atan_n([self.q * n.d * n.shape])[0])
                 };
                 n.numerator / t
             }),
