@@ -293,10 +293,12 @@ struct Scratch {
     harmonics: Option<SphericalHarmonicGravity>,
     /// The field truncated to the gradient degree and order ([`GradientSource::Truncated`]).
     gradient_harmonics: Option<SphericalHarmonicGravity>,
-    /// Time-only quantities of the last two distinct derivative times. RK4 evaluates at three
-    /// distinct times per step (t, t + h/2 twice, t + h = the next step's t), so this halves
-    /// the Earth-rotation and ephemeris work without changing a bit of the result.
-    time_memo: [TimeMemo; 2],
+    /// Time-only quantities of the last three distinct derivative times. RK4 evaluates at
+    /// three distinct times per step (t, t + h/2 twice, t + h = the next step's t), so this
+    /// halves the Earth-rotation and ephemeris work without changing a bit of the result; the
+    /// third slot lets a step fill its two new times before its first stage (see
+    /// [`Models::prefill`]). Filled round-robin, in time order.
+    time_memo: [TimeMemo; MEMO_SLOTS],
     memo_next: usize,
     /// MET's solar terms of the current UTC date.
     met_day: MetDayMemo,
@@ -332,6 +334,8 @@ impl Scratch {
             .and_then(|m| m.earth)
     }
 }
+
+const MEMO_SLOTS: usize = 3;
 
 /// A memo entry; `t` NaN: empty.
 #[derive(Debug, Clone, Copy)]
@@ -604,7 +608,7 @@ impl Simulation {
                 pn: PnCache::default(),
                 harmonics,
                 gradient_harmonics,
-                time_memo: [TimeMemo::EMPTY; 2],
+                time_memo: [TimeMemo::EMPTY; MEMO_SLOTS],
                 memo_next: 0,
                 met_day: MetDayMemo::default(),
                 step_epoch: StepEpoch {
@@ -812,6 +816,10 @@ impl Simulation {
         self.prepare_step(t0)?;
         let y = self.state.to_vec();
         let models = &self.models;
+        if let StepKind::Rk4 { dt } = kind {
+            // The stage times as `rk4_step` forms them.
+            models.prefill(&mut self.scratch, self.ctx.t_step, [t0 + 0.5 * dt, t0 + dt]);
+        }
         let scratch = &mut self.scratch;
         let ctx = &self.ctx;
         let mut f = |t: f64, y: &StateVec| Self::derivative(models, scratch, t, y, ctx);
@@ -1284,6 +1292,59 @@ fn air_error(t: f64, e: AtmosphereError) -> AirError {
 }
 
 impl Models {
+    /// Whether an evaluation needs the Earth's attitude.
+    #[inline]
+    fn need_earth(&self, for_output: bool) -> bool {
+        self.earth_in_derivative || for_output || (self.continuous && self.atmosphere.is_some())
+    }
+
+    /// The memo slot holding the time-only quantities at `t`, filled if absent.
+    #[inline]
+    fn memo_slot(&self, scratch: &mut Scratch, t: f64, pn_epoch: f64, need_earth: bool) -> usize {
+        // The memo entry is used and filled in place (it is ~300 bytes).
+        let held = scratch
+            .time_memo
+            .iter()
+            .position(|m| m.t == t && m.pn_epoch == pn_epoch && (m.earth.is_some() || !need_earth));
+        if let Some(i) = held {
+            return i;
+        }
+        let i = scratch.memo_next;
+        scratch.memo_next = (i + 1) % MEMO_SLOTS;
+        let m = &mut scratch.time_memo[i];
+        m.t = t;
+        m.pn_epoch = pn_epoch;
+        m.earth = if need_earth {
+            Some(self.earth.evaluate_at_epoch(t, pn_epoch, &mut scratch.pn))
+        } else {
+            None
+        };
+        // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
+        m.sun_moon = self.ephemeris.as_ref().map(|eph| {
+            let (sun, moon) = eph
+                .positions_j2000(self.time.tdb_j2000_s(t))
+                .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)));
+            (BodyPosition::new(sun), BodyPosition::new(moon))
+        });
+        m.moon = None;
+        i
+    }
+
+    /// Fills the memo for an RK4 step's two new derivative times before its first stage. They
+    /// depend on time only, so their work (sidereal angle, sines, ephemeris) can run alongside
+    /// the first stage's state-dependent chains instead of between stages; the values are those
+    /// the stages would compute, so no bit changes.
+    fn prefill(&self, scratch: &mut Scratch, t_step: f64, times: [f64; 2]) {
+        if self.moon_central.is_some() {
+            return;
+        }
+        let pn_epoch = scratch.pn_epoch(&self.earth, t_step);
+        let need_earth = self.need_earth(false);
+        for t in times {
+            self.memo_slot(scratch, t, pn_epoch, need_earth);
+        }
+    }
+
     /// All models at (t, state) with the step's held quantities. `for_output` also fills the
     /// Earth orientation and atmosphere of the evaluation when the derivative would not need
     /// them.
@@ -1299,40 +1360,10 @@ impl Models {
             return self.evaluate_moon(mc, t, state, ctx, scratch);
         }
         let r = &state.r_j2000_m;
-        let need_earth = self.earth_in_derivative
-            || for_output
-            || (self.continuous && self.atmosphere.is_some());
+        let need_earth = self.need_earth(for_output);
         // Precession–nutation epoch of this call: the memo is valid across steps within it.
         let pn_epoch = scratch.pn_epoch(&self.earth, ctx.t_step);
-        // The memo entry is used and filled in place (it is ~300 bytes).
-        let held = scratch
-            .time_memo
-            .iter()
-            .position(|m| m.t == t && m.pn_epoch == pn_epoch && (m.earth.is_some() || !need_earth));
-        let slot = match held {
-            Some(i) => i,
-            None => {
-                let i = scratch.memo_next;
-                scratch.memo_next = 1 - i;
-                let m = &mut scratch.time_memo[i];
-                m.t = t;
-                m.pn_epoch = pn_epoch;
-                m.earth = if need_earth {
-                    Some(self.earth.evaluate_at_epoch(t, pn_epoch, &mut scratch.pn))
-                } else {
-                    None
-                };
-                // NaN (→ a non-finite-state error) if the run leaves the ephemeris window.
-                m.sun_moon = self.ephemeris.as_ref().map(|eph| {
-                    let (sun, moon) = eph
-                        .positions_j2000(self.time.tdb_j2000_s(t))
-                        .unwrap_or((Vec3::repeat(f64::NAN), Vec3::repeat(f64::NAN)));
-                    (BodyPosition::new(sun), BodyPosition::new(moon))
-                });
-                m.moon = None;
-                i
-            }
-        };
+        let slot = self.memo_slot(scratch, t, pn_epoch, need_earth);
         let memo = &scratch.time_memo[slot];
         let earth = if need_earth {
             memo.earth.as_ref()
@@ -1494,7 +1525,7 @@ impl Models {
                     t,
                     ..TimeMemo::EMPTY
                 };
-                scratch.memo_next = 1 - scratch.memo_next;
+                scratch.memo_next = (scratch.memo_next + 1) % MEMO_SLOTS;
                 v
             }
         };
