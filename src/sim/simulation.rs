@@ -1370,6 +1370,15 @@ impl Models {
         } else {
             None
         };
+        // The third bodies first: they do not wait on the field's long dependency chains, so
+        // they run in its shadow (and are added after it, in the same order as always).
+        // TT stands in for TDB (see the ephemeris module for the size of that approximation).
+        let third = memo.sun_moon.as_ref().map(|(sun_m, moon_m)| {
+            (
+                self.sun.then(|| third_body_accel_at(r, sun_m, self.gm_sun)),
+                self.moon.then(|| third_body_accel_at(r, moon_m, self.gm_moon)),
+            )
+        });
         let mut gradient_fixed = None;
         let mut grav = match (&mut scratch.harmonics, &earth) {
             (Some(sh), Some(e)) => {
@@ -1391,13 +1400,12 @@ impl Models {
             }
             _ => point_mass_gravity(r, self.mu),
         };
-        // TT stands in for TDB (see the ephemeris module for the size of that approximation).
-        if let Some((sun_m, moon_m)) = &memo.sun_moon {
-            if self.sun {
-                grav += third_body_accel_at(r, sun_m, self.gm_sun);
+        if let Some((sun_a, moon_a)) = third {
+            if let Some(a) = sun_a {
+                grav += a;
             }
-            if self.moon {
-                grav += third_body_accel_at(r, moon_m, self.gm_moon);
+            if let Some(a) = moon_a {
+                grav += a;
             }
         }
         // The body-to-J2000 rotation only where a body-axes force or a torque model needs it:
