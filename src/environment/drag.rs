@@ -64,6 +64,14 @@ pub fn drag_acceleration(density: f64, v_rel: &Vec3, cd: f64, area_m2: f64, mass
     v_rel * (-0.5 * density * v_rel.norm() * cd * area_m2 / mass_kg)
 }
 
+/// [`drag_acceleration`] with Cd·A/m folded into `cd_area_per_mass` (m²/kg): the same value
+/// as `drag_acceleration(density, v_rel, cd_area_per_mass, 1.0, 1.0)`, bit for bit (× 1 and
+/// ÷ 1 are exact), without the division on the derivative's dependency chain.
+#[inline]
+pub fn drag_acceleration_folded(density: f64, v_rel: &Vec3, cd_area_per_mass: f64) -> Vec3 {
+    v_rel * (-0.5 * density * v_rel.norm() * cd_area_per_mass)
+}
+
 /// Density recovered from a drag acceleration: `ρ = 2 m |a| / (Cd A |v_rel|²)` (the inverse of
 /// [`drag_acceleration`]; used to check against reference logs).
 pub fn density_from_drag(accel: &Vec3, v_rel: &Vec3, cd: f64, area_m2: f64, mass_kg: f64) -> f64 {
@@ -73,6 +81,26 @@ pub fn density_from_drag(accel: &Vec3, v_rel: &Vec3, cd: f64, area_m2: f64, mass
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn folded_drag_is_the_general_formula_with_unit_area_and_mass() {
+        let mut s: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..10_000 {
+            let v = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5) * 2e4;
+            let (rho, k) = (next() * 1e-9, next() * 0.1);
+            let a = drag_acceleration(rho, &v, k, 1.0, 1.0);
+            let b = drag_acceleration_folded(rho, &v, k);
+            for i in 0..3 {
+                assert_eq!(a[i].to_bits(), b[i].to_bits());
+            }
+        }
+    }
 
     #[test]
     fn drag_opposes_relative_velocity_with_analytic_magnitude() {

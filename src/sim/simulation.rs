@@ -7,7 +7,7 @@
 //! [`StepContext`] at the start of each step and reused by every derivative call of that step.
 
 use crate::environment::atmosphere::{Atmosphere, AtmosphereError, MetDayMemo};
-use crate::environment::drag::{drag_acceleration, reference_wind_j2000};
+use crate::environment::drag::{drag_acceleration_folded, reference_wind_j2000};
 use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::environment::spice::{Kernels, SpiceError};
@@ -1376,7 +1376,8 @@ impl Models {
         let third = memo.sun_moon.as_ref().map(|(sun_m, moon_m)| {
             (
                 self.sun.then(|| third_body_accel_at(r, sun_m, self.gm_sun)),
-                self.moon.then(|| third_body_accel_at(r, moon_m, self.gm_moon)),
+                self.moon
+                    .then(|| third_body_accel_at(r, moon_m, self.gm_moon)),
             )
         });
         let mut gradient_fixed = None;
@@ -1438,8 +1439,8 @@ impl Models {
         if let (Some(a), Some(k)) = (&air, self.drag_cda_over_m) {
             // Held density and wind of the step, current velocity (reference scheduling).
             let v_rel = state.v_j2000_m_s - a.wind_j2000_m_s;
-            // Cd·A/m is folded into `k`, so area and mass enter as 1.
-            nongrav += drag_acceleration(a.density_kg_m3, &v_rel, k, 1.0, 1.0);
+            // Cd·A/m is folded into `k`.
+            nongrav += drag_acceleration_folded(a.density_kg_m3, &v_rel, k);
         }
         let mut torque = ctx.torque_body_nm;
         if let Some(t_body) = t_body.filter(|_| self.gg_torque.is_some()) {
