@@ -1298,8 +1298,9 @@ impl Models {
         self.earth_in_derivative || for_output || (self.continuous && self.atmosphere.is_some())
     }
 
-    /// The memo slot holding the time-only quantities at `t`, filled if absent.
-    #[inline]
+    /// The memo slot holding the time-only quantities at `t`, filled if absent (the search
+    /// inlined into every derivative call, the fill not: two per step).
+    #[inline(always)]
     fn memo_slot(&self, scratch: &mut Scratch, t: f64, pn_epoch: f64, need_earth: bool) -> usize {
         // The memo entry is used and filled in place (it is ~300 bytes).
         let held = scratch
@@ -1311,6 +1312,19 @@ impl Models {
         }
         let i = scratch.memo_next;
         scratch.memo_next = (i + 1) % MEMO_SLOTS;
+        if need_earth || self.ephemeris.is_some() {
+            self.memo_fill(scratch, i, t, pn_epoch, need_earth);
+        } else {
+            // Nothing but the time to hold (point-mass runs): no call.
+            let m = &mut scratch.time_memo[i];
+            (m.t, m.pn_epoch, m.earth, m.sun_moon, m.moon) = (t, pn_epoch, None, None, None);
+        }
+        i
+    }
+
+    /// Fills memo slot `i` for `t`.
+    #[inline(never)]
+    fn memo_fill(&self, scratch: &mut Scratch, i: usize, t: f64, pn_epoch: f64, need_earth: bool) {
         let m = &mut scratch.time_memo[i];
         m.t = t;
         m.pn_epoch = pn_epoch;
@@ -1327,7 +1341,6 @@ impl Models {
             (BodyPosition::new(sun), BodyPosition::new(moon))
         });
         m.moon = None;
-        i
     }
 
     /// Fills the memo for an RK4 step's two new derivative times before its first stage. They
@@ -1335,11 +1348,13 @@ impl Models {
     /// the first stage's state-dependent chains instead of between stages; the values are those
     /// the stages would compute, so no bit changes.
     fn prefill(&self, scratch: &mut Scratch, t_step: f64, times: [f64; 2]) {
-        if self.moon_central.is_some() {
+        let need_earth = self.need_earth(false);
+        // Nothing to compute ahead without the Earth's attitude or the ephemeris (and the
+        // Moon-centred memo is filled by its own evaluation).
+        if self.moon_central.is_some() || !(need_earth || self.ephemeris.is_some()) {
             return;
         }
         let pn_epoch = scratch.pn_epoch(&self.earth, t_step);
-        let need_earth = self.need_earth(false);
         for t in times {
             self.memo_slot(scratch, t, pn_epoch, need_earth);
         }
