@@ -9,8 +9,11 @@
 //! to 2⁻⁵⁹ relative. The numerator and denominator are formed as double-doubles and u carries
 //! the division's correction δ; the table's constants are double-double too; `hi + u` is an
 //! exact sum s + e, and everything small is added to e before the one rounding that matters,
-//! the last. The result is within an ulp everywhere and equals glibc's correctly rounded one for
-//! all but ~2·10⁻⁴ of the arguments (the tests measure both).
+//! the last. Against mpmath at 120 bits over 300 000 arguments (log-uniform over 2⁻⁴⁰…2⁶⁰ and
+//! uniform over [0, 20]) the worst error is 0.503 ulp, and 10 of them are not correctly rounded.
+//! It differs from this machine's glibc 2.35 `atan` in 1 503 of 4·10⁶ arguments, and in 1 418 of
+//! those glibc is the one that is not correctly rounded (worst 0.516 ulp). The tests check an
+//! ulp bound against the platform's `atan`, and 24 correctly rounded values from mpmath.
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
@@ -354,13 +357,49 @@ mod tests {
             "{differ} of {} arguments differ from the platform's atan",
             args.len()
         );
-        // glibc's atan is correctly rounded; ours misses the rounding only where the exact
-        // value sits near a half-ulp point.
+        // Both are within a hair of correct rounding (see the module documentation), so
+        // they differ only where the exact value sits near a half-ulp point.
         assert!(
             (differ as f64) < 1e-3 * args.len() as f64,
             "{differ} of {} arguments differ (max {max} ulp)",
             args.len()
         );
+    }
+
+    /// Correctly rounded values from mpmath at 200 bits (an independent reference): the first
+    /// twelve are arguments where this machine's glibc 2.35 `atan` is off by one ulp.
+    #[test]
+    fn correctly_rounded_reference_values() {
+        let table: [(f64, f64); 24] = [
+            (11.486084544387449, 1.483953431364368),
+            (0.1845147982598259, 0.1824625803035632),
+            (0.21585948026396684, 0.21259752090589537),
+            (3.594082784147705, 1.2994249593683591),
+            (6.3670304227908385, 1.415009875547708),
+            (13.682538260195944, 1.4978401872461913),
+            (3.803168095490903, 1.3136776394900682),
+            (0.10338534156923408, 0.10301934019194436),
+            (4.874119033304027, 1.3684391200900097),
+            (0.1819461786355966, 0.17997739791999418),
+            (0.16044778696374687, 0.1590918414143454),
+            (0.0887193062497249, 0.08848762612169905),
+            (1.2329153389047482e-09, 1.2329153389047482e-09),
+            (0.035964036685140685, 0.035948543268896835),
+            (0.14592337014764, 0.14490065894975704),
+            (0.2681090716668857, 0.26194855119374644),
+            (0.7679410021533446, 0.6548848212758804),
+            (1.3656889169125854, 0.9387645901835058),
+            (1.4962364283925425, 0.9816336867119086),
+            (4.263672116564617, 1.340420705653515),
+            (8.299965267535878, 1.4508918444688284),
+            (32.43969871156791, 1.5399796588236478),
+            (136.94149421755122, 1.5634940680359806),
+            (1199251640738.1792, 1.5707963267940628),
+        ];
+        for (x, want) in table {
+            assert_eq!(atan(x).to_bits(), want.to_bits(), "atan({x:e})");
+            assert_eq!(atan(-x).to_bits(), (-want).to_bits(), "atan({:e})", -x);
+        }
     }
 
     #[test]
