@@ -620,23 +620,33 @@ impl Profile {
     /// taken first, all together (four to a vector where the CPU allows, the same values).
     #[inline(always)]
     fn integrand<const N: usize>(&self, nodes: &[Node; N], side: Side) -> [f64; N] {
-        let below = |n: &Node| self.tx + self.gx * n.d + self.dt * n.shape;
-        let above = |at: f64| self.tx + self.a * at;
+        let below = |n: &Node| n.numerator / (self.tx + self.gx * n.d + self.dt * n.shape);
         match side {
-            Side::Below => nodes.map(|n| n.numerator / below(&n)),
+            Side::Below => nodes.map(|n| below(&n)),
             Side::Above => {
-                let at = math::atan_n(nodes.map(|n| self.q * n.d * n.shape));
-                std::array::from_fn(|j| nodes[j].numerator / above(at[j]))
+                let at = math::atan_n(nodes.map(|n| self.atan_argument(&n)));
+                std::array::from_fn(|j| self.above(&nodes[j], at[j]))
             }
             Side::Mixed => nodes.map(|n| {
-                let t = if n.d <= 0.0 {
+                if n.d <= 0.0 {
                     below(&n)
                 } else {
-                    above(math::atan_n([self.q * n.d * n.shape])[0])
-                };
-                n.numerator / t
+                    self.above(&n, math::atan_n([self.atan_argument(&n)])[0])
+                }
             }),
         }
+    }
+
+    /// The arctangent's argument of eq. 18 at a node above Z_X.
+    #[inline(always)]
+    fn atan_argument(&self, n: &Node) -> f64 {
+        self.q * n.d * n.shape
+    }
+
+    /// `numerator / T` at a node above Z_X from its arctangent.
+    #[inline(always)]
+    fn above(&self, n: &Node, atan: f64) -> f64 {
+        n.numerator / (self.tx + self.a * atan)
     }
 }
 
@@ -649,7 +659,7 @@ impl Profile {
         let mut len = 0;
         for c in cells.iter().flatten().filter(|c| c.side == Side::Above) {
             for n in &c.nodes[..c.order] {
-                args[len] = self.q * n.d * n.shape;
+                args[len] = self.atan_argument(n);
                 len += 1;
             }
         }
@@ -662,7 +672,7 @@ impl Profile {
                 }
                 let mut f = [0.0; MAX_NODES];
                 for (j, n) in c.nodes[..c.order].iter().enumerate() {
-                    f[j] = n.numerator / (self.tx + self.a * args[next + j]);
+                    f[j] = self.above(n, args[next + j]);
                 }
                 next += c.order;
                 c.rule_sum(&f)
@@ -1229,6 +1239,33 @@ mod tests {
             CellNodes::new(6, Z_X, top, gravity).side == Side::Mixed
         });
         assert!(mixed, "no cell with nodes on both sides of Z_X was tried");
+    }
+
+    #[test]
+    fn batched_cell_integrals_are_each_cells_integral_bit_for_bit() {
+        // `cell_integrals_g_over_t` takes the arctangents of every cell above Z_X in one pass;
+        // each result must be that cell's own `integrate`, whole or truncated, at any altitude.
+        for t_inf in [500.0, 731.3, 1000.0, 1466.6, 2000.0] {
+            let p = Profile::new(t_inf);
+            for k in 0..=600 {
+                let z = 90.0 + 2410.0 * k as f64 / 600.0;
+                let got = cell_integrals_g_over_t(&p, z);
+                for i in 0..8 {
+                    let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
+                    let want = if i == 0 || lo >= z {
+                        None
+                    } else {
+                        let cell = CellNodes::new(CELL_ORDER[i], lo, z.min(hi), gravity);
+                        Some(cell.integrate(&p))
+                    };
+                    assert_eq!(
+                        got[i].map(f64::to_bits),
+                        want.map(f64::to_bits),
+                        "T∞ {t_inf}, z {z}, cell {i}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]
