@@ -384,6 +384,32 @@ pub fn clenshaw_derivative(c: &[f64], x: f64) -> f64 {
     b1
 }
 
+/// The tests' deterministic sweep of arguments: xorshift64, uniform numbers in [0, 1) with 53
+/// random bits. One generator for every test that sweeps.
+#[cfg(test)]
+pub(crate) struct TestRng(u64);
+
+#[cfg(test)]
+impl TestRng {
+    pub(crate) fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The state after one step.
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        let mut s = self.0;
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        self.0 = s;
+        s
+    }
+
+    pub(crate) fn uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -418,11 +444,9 @@ mod tests {
             4.0 * std::f64::consts::PI,
         ];
         // A deterministic spread over many binades and both signs (xorshift).
-        let mut u: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut rng = TestRng::new(0x9E37_79B9_7F4A_7C15);
         for _ in 0..200_000 {
-            u ^= u << 13;
-            u ^= u >> 7;
-            u ^= u << 17;
+            let u = rng.next_u64();
             let mag = (u >> 11) as f64 / (1u64 << 53) as f64 * 40.0 - 20.0;
             let sign = if u & 1 == 0 { 1.0 } else { -1.0 };
             xs.push(sign * 2f64.powf(mag));
@@ -455,13 +479,9 @@ mod tests {
                     f64::from_bits(x.to_bits() + 1),
                 ]);
             }
-            let mut u: u64 = 0x2545_F491_4F6C_DD1D;
+            let mut rng = TestRng::new(0x2545_F491_4F6C_DD1D);
             for _ in 0..100_000 {
-                u ^= u << 13;
-                u ^= u >> 7;
-                u ^= u << 17;
-                let frac = (u >> 11) as f64 / (1u64 << 53) as f64;
-                xs.push(m * 300.0 * frac);
+                xs.push(m * 300.0 * rng.uniform());
             }
             for &x in &xs {
                 assert_eq!(
@@ -478,13 +498,8 @@ mod tests {
     fn lane_kernels_are_clenshaw3_bit_for_bit() {
         // Three vectors with different lengths (the shorter padded with zero high degrees),
         // arguments over [−1, 1] including its ends and ±0.
-        let mut u: u64 = 0x0123_4567_89AB_CDEF;
-        let mut rnd = || {
-            u ^= u << 13;
-            u ^= u >> 7;
-            u ^= u << 17;
-            (u >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut rng = TestRng::new(0x0123_4567_89AB_CDEF);
+        let mut rnd = || rng.uniform() * 2.0 - 1.0;
         for trial in 0..2_000 {
             let lens = [2 + trial % 12, 2 + (trial / 3) % 14, 13];
             let n = *lens.iter().max().unwrap();

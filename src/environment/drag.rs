@@ -84,13 +84,8 @@ mod tests {
 
     #[test]
     fn folded_drag_is_the_general_formula_with_unit_area_and_mass() {
-        let mut s: u64 = 0x2545_F491_4F6C_DD1D;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::math::TestRng::new(0x2545_F491_4F6C_DD1D);
+        let mut next = || rng.uniform();
         for _ in 0..10_000 {
             let v = Vec3::new(next() - 0.5, next() - 0.5, next() - 0.5) * 2e4;
             let (rho, k) = (next() * 1e-9, next() * 0.1);

@@ -305,12 +305,9 @@ mod tests {
     /// boundaries k/8 ± 1/16 and 8/(k ± 1/2) and their neighbours, of both signs.
     fn arguments() -> Vec<f64> {
         let mut v = Vec::new();
-        let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut rng = crate::math::TestRng::new(0x9E37_79B9_7F4A_7C15);
         for _ in 0..400_000 {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            let e = (s >> 11) as f64 / (1u64 << 53) as f64 * 100.0 - 40.0;
+            let e = rng.uniform() * 100.0 - 40.0;
             v.push(2f64.powf(e));
         }
         for k in 0..=17 {

@@ -405,13 +405,8 @@ fn row_kernel_is_bit_identical_to_general() {
         Vec3::new(0.6, -0.8, 0.0),
         Vec3::new(-0.6, 0.8, -0.0),
     ];
-    let mut state = 0x9e37_79b9_7f4a_7c15u64;
-    let mut uniform = move || {
-        state ^= state << 13;
-        state ^= state >> 7;
-        state ^= state << 17;
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = crate::math::TestRng::new(0x9e37_79b9_7f4a_7c15);
+    let mut uniform = move || rng.uniform();
     for i in 0..400 {
         let lon = 2.0 * std::f64::consts::PI * uniform();
         let u = if i % 2 == 0 {
