@@ -11,7 +11,7 @@ use sixdof::environment::atmosphere::met::{
     solar_angles, solar_angles_memo, MetDayMemo, MetModel, SolarPositionModel,
 };
 use sixdof::environment::atmosphere::Atmosphere;
-use sixdof::environment::drag::{drag_acceleration, reference_wind_j2000};
+use sixdof::environment::drag::{drag_acceleration_folded, reference_wind_j2000};
 use sixdof::environment::ephemeris::Ephemeris;
 use sixdof::environment::gravity::{GravityField, SphericalHarmonicGravity, REFERENCE_GM_M3_S2};
 use sixdof::environment::gravity_torque::{spherical_earth_torque, tensor_torque};
@@ -250,7 +250,7 @@ fn drag(c: &mut Criterion, f: &Fixture) {
     let v_rel = f.state.v_j2000_m_s - reference_wind_j2000(&f.state.r_j2000_m);
     let k = f.cda_over_m;
     c.bench_function("drag acceleration (held density and wind)", |b| {
-        b.iter(|| drag_acceleration(black_box(3.0e-12), black_box(&v_rel), k, 1.0, 1.0))
+        b.iter(|| drag_acceleration_folded(black_box(3.0e-12), black_box(&v_rel), k))
     });
 }
 
