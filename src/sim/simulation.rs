@@ -328,10 +328,24 @@ impl Scratch {
 
     /// The memo's Earth attitude at `t` for the precession–nutation epoch `pn_epoch`, if held.
     fn earth_at(&self, t: f64, pn_epoch: f64) -> Option<EarthAttitude> {
+        self.held(t, pn_epoch, true)
+            .and_then(|i| self.time_memo[i].earth)
+    }
+
+    /// The memo slot for `t` and `pn_epoch` (holding the Earth's attitude if `need_earth`).
+    #[inline(always)]
+    fn held(&self, t: f64, pn_epoch: f64, need_earth: bool) -> Option<usize> {
         self.time_memo
             .iter()
-            .find(|m| m.t == t && m.pn_epoch == pn_epoch)
-            .and_then(|m| m.earth)
+            .position(|m| m.t == t && m.pn_epoch == pn_epoch && (m.earth.is_some() || !need_earth))
+    }
+
+    /// The next slot to fill (round-robin, so the entries stay in time order).
+    #[inline(always)]
+    fn take_slot(&mut self) -> usize {
+        let i = self.memo_next;
+        self.memo_next = (i + 1) % MEMO_SLOTS;
+        i
     }
 }
 
@@ -1303,19 +1317,15 @@ impl Models {
     #[inline(always)]
     fn memo_slot(&self, scratch: &mut Scratch, t: f64, pn_epoch: f64, need_earth: bool) -> usize {
         // The memo entry is used and filled in place (it is ~300 bytes).
-        let held = scratch
-            .time_memo
-            .iter()
-            .position(|m| m.t == t && m.pn_epoch == pn_epoch && (m.earth.is_some() || !need_earth));
-        if let Some(i) = held {
+        if let Some(i) = scratch.held(t, pn_epoch, need_earth) {
             return i;
         }
-        let i = scratch.memo_next;
-        scratch.memo_next = (i + 1) % MEMO_SLOTS;
+        let i = scratch.take_slot();
         if need_earth || self.ephemeris.is_some() {
             self.memo_fill(scratch, i, t, pn_epoch, need_earth);
         } else {
-            // Nothing but the time to hold (point-mass runs): no call.
+            // Nothing but the time to hold (point-mass runs): no call, and only the fields
+            // written (a whole-entry write is ~300 bytes).
             let m = &mut scratch.time_memo[i];
             (m.t, m.pn_epoch, m.earth, m.sun_moon, m.moon) = (t, pn_epoch, None, None, None);
         }
@@ -1544,12 +1554,12 @@ impl Models {
                     None => (nan, nan),
                 };
                 let v = (m, sun, earth);
-                scratch.time_memo[scratch.memo_next] = TimeMemo {
+                let i = scratch.take_slot();
+                scratch.time_memo[i] = TimeMemo {
                     moon: Some(v),
                     t,
                     ..TimeMemo::EMPTY
                 };
-                scratch.memo_next = (scratch.memo_next + 1) % MEMO_SLOTS;
                 v
             }
         };
