@@ -413,11 +413,8 @@ impl SphericalHarmonicGravity {
                 "groups of four orders: 0..=D in two or three"
             )
         };
-        let r2 = r_m.norm_squared();
-        let r = r2.sqrt();
-        let sh = r_m / r;
+        let (r2, r, sh, rho) = self.geometry(r_m);
         let (s, t, u) = (sh.x, sh.y, sh.z);
-        let rho = self.radius / r;
         let (urho, rho2) = (u * rho, rho * rho);
 
         // (s + i t)^m at index m + 1 (index 0 is m = −1: zero), zero past m = D.
@@ -468,14 +465,19 @@ impl SphericalHarmonicGravity {
         self.rows::<D>(r_m).acceleration
     }
 
+    /// Every kernel's start: |r|², |r|, the unit vector and ρ = R/|r|.
+    #[inline(always)]
+    fn geometry(&self, r_m: &Vec3) -> (f64, f64, Vec3, f64) {
+        let r2 = r_m.norm_squared();
+        let r = r2.sqrt();
+        (r2, r, r_m / r, self.radius / r)
+    }
+
     /// `D > 0`: the kernel for degree = order = `D` (the caller checked); `D = 0`: any size.
     #[inline(always)]
     fn eval<const GRAD: bool, const D: usize>(&mut self, r_m: &Vec3) -> GravitySample {
-        let r2 = r_m.norm_squared();
-        let r = r2.sqrt();
-        let sh = r_m / r;
+        let (r2, r, sh, rho) = self.geometry(r_m);
         let (s, t, u) = (sh.x, sh.y, sh.z);
-        let rho = self.radius / r;
 
         // Degree ≥ 2 sums: Σ ρⁿ F_n, Σ (n+1) ρⁿ F_n, Σ (n+1)(n+2) ρⁿ F_n, Σ ρⁿ G_n,
         // Σ (n+2) ρⁿ G_n, Σ ρⁿ H_n.
