@@ -155,7 +155,8 @@ pub fn atan(x: f64) -> f64 {
     (s + (e + (ATAN_LO[i] + (ds + ts)))).copysign(x)
 }
 
-/// [`atan`] of each element, bit for bit, four to a vector where the CPU has AVX2 and FMA.
+/// [`atan`] of each element, bit for bit: [`atan_slice`] on a copy, and for fewer than four
+/// values one padded vector group without the slice's loop (the MET's single arctangents).
 #[inline]
 pub fn atan_n<const N: usize>(x: [f64; N]) -> [f64; N] {
     #[cfg(target_arch = "x86_64")]
@@ -167,20 +168,9 @@ pub fn atan_n<const N: usize>(x: [f64; N]) -> [f64; N] {
         unsafe { atan4_avx2(lanes.as_ptr(), lanes.as_mut_ptr()) };
         return std::array::from_fn(|j| lanes[j]);
     }
-    #[cfg(target_arch = "x86_64")]
-    if N >= 4 && super::cpu_has(super::Simd::Avx2Fma) {
-        let mut out = [0.0; N];
-        let mut start = 0;
-        while start < N {
-            // The last group overlaps the one before it when N is not a multiple of 4.
-            let s = start.min(N - 4);
-            // SAFETY: AVX2 and FMA are present (checked above); s + 4 ≤ N.
-            unsafe { atan4_avx2(x.as_ptr().add(s), out.as_mut_ptr().add(s)) };
-            start += 4;
-        }
-        return out;
-    }
-    x.map(atan)
+    let mut y = x;
+    atan_slice(&mut y);
+    y
 }
 
 /// [`atan`] of each element in place, bit for bit, four to a vector where the CPU has AVX2 and
