@@ -93,11 +93,13 @@ const N_LANES_ACC: usize = 6;
 /// the degree sums `Σ_n ρⁿ Ā_{n,m+k} × (weighted C̄_nm, S̄_nm)` are accumulated and combined
 /// once with `r_m + i·i_m = (s + i t)^m` (and `m − 1`, `m − 2` for the derivatives).
 ///
-/// The acceleration of a square 4×4 or 8×8 field on an AVX2 CPU has its own kernel with the
-/// same operations in the same order per value, regrouped: row by row in `n`, four orders `m`
-/// to a register, each row's recursion feeding the degree sums directly (no table); the
-/// per-order products with `(s + i t)^m` are formed four orders at a time and then summed
-/// over `m` in order ([`Self::rows`]).
+/// The potential and acceleration of a square 4×4 or 8×8 field (what the cases' derivatives
+/// ask for) have their own kernel, [`Self::rows`]: row by row in `n`, four orders `m` to a
+/// register, each row's recursion feeding the degree sums directly (no table), with fused
+/// multiply-adds and the per-order terms summed four at a time. Its values differ from the
+/// general kernel's by a few ulp of the non-spherical part (a different rounding, tested); it
+/// runs the same operations on every machine (AVX2 + FMA registers, or plain arrays with
+/// `mul_add`), so a run does not depend on the host.
 #[derive(Debug, Clone)]
 pub struct SphericalHarmonicGravity {
     name: String,
@@ -123,17 +125,17 @@ pub struct SphericalHarmonicGravity {
     p: Vec<f64>,
     /// Run the copy of the kernel compiled for AVX2 (detected once, at construction).
     avx2: bool,
-    /// Tables of the row-major AVX2 acceleration kernel ([`RowChunk`] at `c·nn + n` for the
-    /// orders `4c ≤ m < 4c + 4`, `c ≤ degree / 4`): square fields of degree 4 or 8 only
-    /// (empty otherwise).
-    #[cfg(target_arch = "x86_64")]
+    /// Run the row kernel's AVX2 + FMA copy (detected once, at construction).
+    avx2_fma: bool,
+    /// Tables of the row-major kernel ([`RowChunk`] at `c·nn + n` for the orders
+    /// `4c ≤ m < 4c + 4`, `c ≤ degree / 4`): square fields of degree 4 or 8 only (empty
+    /// otherwise).
     rows: Vec<RowChunk>,
 }
 
 /// One row `n` of the row-major kernel's tables for four consecutive orders
 /// `m = 4c .. 4c + 3` (lane `l` is order `4c + l`), copied from the column-major `rec` and
 /// `coef` so that every value is the same.
-#[cfg(target_arch = "x86_64")]
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(32))]
 struct RowChunk {
@@ -209,7 +211,6 @@ impl SphericalHarmonicGravity {
                 }
             }
         }
-        #[cfg(target_arch = "x86_64")]
         let rows = if degree == order && (degree == 4 || degree == 8) {
             let mut rows = vec![RowChunk::default(); (degree / 4 + 1) * nn];
             for (i, row) in rows.iter_mut().enumerate() {
@@ -245,7 +246,7 @@ impl SphericalHarmonicGravity {
             diag,
             p: vec![0.0; (mmax + 3) * nn],
             avx2: crate::math::cpu_has(crate::math::Simd::Avx2),
-            #[cfg(target_arch = "x86_64")]
+            avx2_fma: crate::math::cpu_has(crate::math::Simd::Avx2Fma),
             rows,
         })
     }
@@ -278,11 +279,13 @@ impl SphericalHarmonicGravity {
         // The row-major kernel has a copy that returns the acceleration alone (nothing else
         // computed or stored).
         #[cfg(target_arch = "x86_64")]
-        // SAFETY: `rows_degree` is non-zero only with AVX2 detected.
-        match self.rows_degree() {
-            4 => return unsafe { self.rows_acceleration_avx2::<4>(r_m) },
-            8 => return unsafe { self.rows_acceleration_avx2::<8>(r_m) },
-            _ => {}
+        if self.avx2_fma {
+            // SAFETY: AVX2 and FMA were detected on this CPU when the evaluator was built.
+            match self.rows_degree() {
+                4 => return unsafe { self.rows_acceleration_avx2::<4>(r_m) },
+                8 => return unsafe { self.rows_acceleration_avx2::<8>(r_m) },
+                _ => {}
+            }
         }
         self.dispatch::<false>(r_m).acceleration
     }
@@ -297,41 +300,50 @@ impl SphericalHarmonicGravity {
         self.dispatch::<true>(r_m)
     }
 
-    /// The kernel for this CPU and this evaluator's size. Square fields of the small degrees
-    /// the cases use get a copy compiled for their degree (every loop bound a constant, so the
-    /// loops unroll and the table indexing needs no checks); any other size runs the general
-    /// one. On x86-64 with AVX2 the same source is compiled a second time with AVX2 enabled, so
-    /// the coefficient lanes go four to a register instead of two; there the acceleration of
-    /// a square 4×4 or 8×8 field runs the row-major kernel instead. Every copy is the same IEEE
-    /// operations in the same order (no FMA: Rust never fuses a multiply and an add on its
-    /// own), so the results are bit-identical whichever runs (tested).
+    /// The kernel for this CPU and this evaluator's size. The potential and acceleration of a
+    /// square 4×4 or 8×8 field run the row kernel ([`Self::rows`]: with AVX2 and FMA, or its
+    /// portable copy, the same operations). Otherwise square fields of the small degrees the
+    /// cases use get a copy of the column kernel compiled for their degree (every loop bound a
+    /// constant, so the loops unroll and the table indexing needs no checks); any other size
+    /// runs the general one. On x86-64 with AVX2 the same source is compiled a second time with
+    /// AVX2 enabled, so the coefficient lanes go four to a register instead of two. Each
+    /// kernel's copies are the same IEEE operations in the same order (the column kernel has no
+    /// FMA, as Rust never fuses a multiply and an add on its own; the row kernel's are explicit
+    /// in all its copies), so a result is bit-identical whichever copy runs (tested): a run
+    /// does not depend on the host.
     #[inline]
     fn dispatch<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
+        if !GRAD {
+            #[cfg(target_arch = "x86_64")]
+            if self.avx2_fma {
+                // SAFETY: AVX2 and FMA were detected on this CPU when the evaluator was built.
+                match self.rows_degree() {
+                    4 => return unsafe { self.rows_avx2::<4>(r_m) },
+                    8 => return unsafe { self.rows_avx2::<8>(r_m) },
+                    _ => {}
+                }
+            }
+            match self.rows_degree() {
+                4 => return self.rows_portable::<4>(r_m),
+                8 => return self.rows_portable::<8>(r_m),
+                _ => {}
+            }
+        }
         #[cfg(target_arch = "x86_64")]
         if self.avx2 {
             // SAFETY: AVX2 was detected on this CPU when the evaluator was built.
-            unsafe {
-                if !GRAD {
-                    match self.rows_degree() {
-                        4 => return self.rows_avx2::<4>(r_m),
-                        8 => return self.rows_avx2::<8>(r_m),
-                        _ => {}
-                    }
-                }
-                return self.sized_avx2::<GRAD>(r_m);
-            }
+            return unsafe { self.sized_avx2::<GRAD>(r_m) };
         }
         self.sized::<GRAD>(r_m)
     }
 
-    /// The degree of the row-major kernel when it serves this evaluator's acceleration (AVX2,
-    /// square 4×4 or 8×8), else 0.
-    #[cfg(target_arch = "x86_64")]
+    /// The degree of the row-major kernel when it serves this evaluator's potential and
+    /// acceleration (square 4×4 or 8×8), else 0.
     fn rows_degree(&self) -> usize {
-        if self.avx2 && !self.rows.is_empty() {
-            self.degree
-        } else {
+        if self.rows.is_empty() {
             0
+        } else {
+            self.degree
         }
     }
 
@@ -370,14 +382,38 @@ impl SphericalHarmonicGravity {
             unsafe {
                 out.push(("general avx2", self.general_avx2::<GRAD>(r_m)));
                 out.push(("sized avx2", self.sized_avx2::<GRAD>(r_m)));
-                if !GRAD && !self.rows.is_empty() {
-                    let rows = match self.degree {
-                        4 => self.rows_avx2::<4>(r_m),
-                        _ => self.rows_avx2::<8>(r_m),
-                    };
-                    out.push(("rows avx2", rows));
-                }
             }
+        }
+        out
+    }
+
+    /// Every copy of the row kernel that can run here, at `r_m` (square 4×4 or 8×8 only; tests:
+    /// they must agree bit for bit): the portable one and, with AVX2 and FMA, the vector one.
+    #[cfg(test)]
+    pub(crate) fn row_kernels(&self, r_m: &Vec3) -> Vec<(&'static str, GravitySample)> {
+        assert!(
+            self.rows_degree() != 0,
+            "the row kernel serves square 4×4 and 8×8 fields"
+        );
+        let eight = self.degree == 8;
+        let mut out = vec![(
+            "rows portable",
+            if eight {
+                self.rows_portable::<8>(r_m)
+            } else {
+                self.rows_portable::<4>(r_m)
+            },
+        )];
+        #[cfg(target_arch = "x86_64")]
+        if crate::math::cpu_has(crate::math::Simd::Avx2Fma) {
+            // SAFETY: AVX2 and FMA are present.
+            out.push(("rows avx2", unsafe {
+                if eight {
+                    self.rows_avx2::<8>(r_m)
+                } else {
+                    self.rows_avx2::<4>(r_m)
+                }
+            }));
         }
         out
     }
@@ -388,25 +424,21 @@ impl SphericalHarmonicGravity {
         self.eval::<GRAD, 0>(r_m)
     }
 
-    /// The acceleration and potential of a square field of degree `D` = 4 or 8 with AVX2,
-    /// row by row with the orders in the lanes (the caller checked `D` and built `rows`).
+    /// The potential and acceleration of a square field of degree `D` = 4 or 8, row by row with
+    /// the orders in the lanes of `L` (the caller checked `D` and built `rows`).
     ///
-    /// The same IEEE operations in the same order as [`Self::eval`] for every value: the
-    /// recursion of `ρⁿ Ā_nm` is the column recursion's formula for each `(n, m)`, four orders
-    /// at a time (the lanes `m ≥ n` are replaced: the sectoral value at `m = n`, zero above,
-    /// as in the column-major table; at `m = n − 1` the `b` term is `0 · ρ² · 0` in both); each
-    /// degree sum still runs over `n` ascending from zero, now one lane of a vector. A term the
-    /// column kernel does not add (`n < m`, or rows before a group's first order) is
-    /// `0 · 0 = +0`, and adding `±0` to a sum that starts at `+0.0` changes no bit (such a sum
-    /// is never `−0`). The per-order products with `(s + i t)^m` are formed four orders at a
-    /// time, then summed over `m` ascending, as before.
-    ///
-    /// # Safety
-    /// AVX2 present (the callers are compiled with it).
-    #[cfg(target_arch = "x86_64")]
+    /// The recursion of `ρⁿ Ā_nm` is the column recursion's formula for each `(n, m)`, four
+    /// orders at a time, as one fused multiply-subtract (the lanes `m ≥ n` are replaced: the
+    /// sectoral value at `m = n`, zero above; at `m = n − 1` the `b` term is `0 · ρ² · 0`); each
+    /// degree sum runs over `n` ascending from zero, one lane of a vector, each term fused into
+    /// it. A term of an `(n, m)` outside the field (`n < m`, or rows before a group's first
+    /// order) is `0 · 0 = +0`. The per-order products with `(s + i t)^m` are formed four orders
+    /// at a time; the four of a group are summed pairwise, and the groups' sums added last
+    /// group first (they finish in that order), so the sums wait on fewer additions. Against
+    /// the column kernel, which adds the orders one after another without fused operations, the
+    /// values differ by a rounding: a few ulp of the non-spherical part (tested).
     #[inline(always)]
-    unsafe fn rows<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
-        use std::arch::x86_64::{_mm256_set1_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    fn rows<const D: usize, L: lanes::Lane4>(&self, r_m: &Vec3) -> GravitySample {
         const {
             assert!(
                 D == 4 || D == 8,
@@ -417,35 +449,47 @@ impl SphericalHarmonicGravity {
         let (s, t, u) = (sh.x, sh.y, sh.z);
         let (urho, rho2) = (u * rho, rho * rho);
 
-        // (s + i t)^m at index m + 1 (index 0 is m = −1: zero), zero past m = D.
+        // (s + i t)^m at index m + 1 (index 0 is m = −1: zero), zero past m = D. By squares
+        // (z^(4k + j) = (z⁴)^k z^j), so the chain is four products deep rather than D.
         let (mut re, mut im) = ([0.0f64; 13], [0.0f64; 13]);
-        let (mut x, mut y) = (1.0, 0.0);
+        let mul = |(a, b): (f64, f64), (c, d): (f64, f64)| (a * c - b * d, a * d + b * c);
+        let z1 = (s, t);
+        let z2 = mul(z1, z1);
+        let low = [(1.0, 0.0), z1, z2, mul(z2, z1)];
+        let z4 = mul(z2, z2);
+        let z8 = mul(z4, z4);
+        let quads = [(1.0, 0.0), z4, z8];
         // Exclusive ranges here: an inclusive one's iterator keeps LLVM from unrolling.
         for m in 0..D + 1 {
-            (re[m + 1], im[m + 1]) = (x, y);
-            (x, y) = (s * x - t * y, s * y + t * x);
+            let z = match (m / 4, m % 4) {
+                (0, j) => low[j],
+                (k, 0) => quads[k],
+                (k, j) => mul(quads[k], low[j]),
+            };
+            (re[m + 1], im[m + 1]) = z;
         }
 
         // The degree ≥ 2 sums: [sg[2], s0p, sg[0], sg[1]] in one register, and the terms of
         // s0 per order (unused, so not computed, in the acceleration-only copy).
-        let mut sums = _mm256_setzero_pd();
         let mut pot_terms = [0.0f64; 12];
-        let rows = lanes::Rows {
+        let rows = lanes::Rows::<L> {
             tab: &self.rows[..(D / 4 + 1) * (D + 1)],
             diag: &self.diag[..D + 1],
             rho,
-            urho: _mm256_set1_pd(urho),
-            rho2: _mm256_set1_pd(rho2),
+            urho: L::splat(urho),
+            rho2: L::splat(rho2),
         };
         let mut sect = 1.0f64;
-        lanes::group::<D, 0>(&rows, &mut sect, &re, &im, &mut sums, &mut pot_terms);
-        lanes::group::<D, 1>(&rows, &mut sect, &re, &im, &mut sums, &mut pot_terms);
-        if D >= 8 {
-            lanes::group::<D, 2>(&rows, &mut sect, &re, &im, &mut sums, &mut pot_terms);
-        }
+        let g0 = lanes::group::<D, 0, L>(&rows, &mut sect, &re, &im, &mut pot_terms);
+        let g1 = lanes::group::<D, 1, L>(&rows, &mut sect, &re, &im, &mut pot_terms);
+        let sums = if D >= 8 {
+            let g2 = lanes::group::<D, 2, L>(&rows, &mut sect, &re, &im, &mut pot_terms);
+            g0.add(g1.add(g2))
+        } else {
+            g0.add(g1)
+        };
 
-        let mut s = [0.0f64; 4];
-        _mm256_storeu_pd(s.as_mut_ptr(), sums);
+        let s = sums.to_array();
         let mut s0 = 0.0;
         for t in &pot_terms[..D + 1] {
             s0 += t;
@@ -453,16 +497,25 @@ impl SphericalHarmonicGravity {
         self.sample(r, r2, &sh, s0, s[1], [s[2], s[3], s[0]], None)
     }
 
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn rows_avx2<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
-        self.rows::<D>(r_m)
+    /// [`Self::rows`] in plain arrays (`mul_add` fused in software where the CPU has no FMA).
+    fn rows_portable<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
+        self.rows::<D, [f64; 4]>(r_m)
     }
 
+    /// # Safety
+    /// AVX2 and FMA present.
     #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn rows_avx2<const D: usize>(&self, r_m: &Vec3) -> GravitySample {
+        self.rows::<D, lanes::Avx2Fma>(r_m)
+    }
+
+    /// # Safety
+    /// AVX2 and FMA present.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
     unsafe fn rows_acceleration_avx2<const D: usize>(&self, r_m: &Vec3) -> Vec3 {
-        self.rows::<D>(r_m).acceleration
+        self.rows::<D, lanes::Avx2Fma>(r_m).acceleration
     }
 
     /// Every kernel's start: |r|², |r|, the unit vector and ρ = R/|r|.
@@ -632,142 +685,263 @@ impl SphericalHarmonicGravity {
     }
 }
 
-/// The row-major kernel's steps ([`SphericalHarmonicGravity::rows`]): always inlined
-/// into it, so they run with AVX2 and, every row and lane index a constant there, unrolled.
-#[cfg(target_arch = "x86_64")]
+/// The row-major kernel's steps ([`SphericalHarmonicGravity::rows`]), generic over the four
+/// lanes that carry four orders: always inlined, so every row and lane index is a constant and
+/// the loops unroll.
 mod lanes {
-    use std::arch::x86_64::*;
-
     use super::RowChunk;
 
+    /// Four `f64` lanes and the row kernel's operations on them, each the same IEEE operation
+    /// per lane in every implementation (the fused ones rounded once), so that every copy of
+    /// the kernel gives the same bits.
+    pub(super) trait Lane4: Copy {
+        fn splat(x: f64) -> Self;
+        fn from_array(a: [f64; 4]) -> Self;
+        /// The four values from `a[0..4]`.
+        fn load(a: &[f64]) -> Self;
+        fn to_array(self) -> [f64; 4];
+        fn add(self, b: Self) -> Self;
+        fn mul(self, b: Self) -> Self;
+        /// `self · b + c`, rounded once.
+        fn mul_add(self, b: Self, c: Self) -> Self;
+        /// `self · b − c`, rounded once.
+        fn mul_sub(self, b: Self, c: Self) -> Self;
+        /// Lanes below `J` kept, lane `J` set to `x`, lanes above it zero (`J` = 1, 2, 3).
+        fn sectoral<const J: usize>(self, x: f64) -> Self;
+        /// The 4 × 4 transpose: lane `l` of result `k` is lane `k` of `m[l]`.
+        fn transpose(m: [Self; 4]) -> [Self; 4];
+    }
+
+    impl Lane4 for [f64; 4] {
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            [x; 4]
+        }
+        #[inline(always)]
+        fn from_array(a: [f64; 4]) -> Self {
+            a
+        }
+        #[inline(always)]
+        fn load(a: &[f64]) -> Self {
+            [a[0], a[1], a[2], a[3]]
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; 4] {
+            self
+        }
+        #[inline(always)]
+        fn add(self, b: Self) -> Self {
+            std::array::from_fn(|l| self[l] + b[l])
+        }
+        #[inline(always)]
+        fn mul(self, b: Self) -> Self {
+            std::array::from_fn(|l| self[l] * b[l])
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            std::array::from_fn(|l| self[l].mul_add(b[l], c[l]))
+        }
+        #[inline(always)]
+        fn mul_sub(self, b: Self, c: Self) -> Self {
+            std::array::from_fn(|l| self[l].mul_add(b[l], -c[l]))
+        }
+        #[inline(always)]
+        fn sectoral<const J: usize>(self, x: f64) -> Self {
+            std::array::from_fn(|l| match l.cmp(&J) {
+                std::cmp::Ordering::Less => self[l],
+                std::cmp::Ordering::Equal => x,
+                std::cmp::Ordering::Greater => 0.0,
+            })
+        }
+        #[inline(always)]
+        fn transpose(m: [Self; 4]) -> [Self; 4] {
+            std::array::from_fn(|k| std::array::from_fn(|l| m[l][k]))
+        }
+    }
+
+    /// AVX2 registers with FMA. Only the AVX2 + FMA copies of the kernel use it (its methods
+    /// are inlined into them, where the instructions are enabled).
+    #[cfg(target_arch = "x86_64")]
+    #[derive(Clone, Copy)]
+    pub(super) struct Avx2Fma(std::arch::x86_64::__m256d);
+
+    #[cfg(target_arch = "x86_64")]
+    impl Lane4 for Avx2Fma {
+        // SAFETY (every method): reached only from the `avx2,fma` functions of the kernel,
+        // which run only where the CPU has both.
+        #[inline(always)]
+        fn splat(x: f64) -> Self {
+            use std::arch::x86_64::*;
+            Self(unsafe { _mm256_set1_pd(x) })
+        }
+        #[inline(always)]
+        fn from_array(a: [f64; 4]) -> Self {
+            use std::arch::x86_64::*;
+            Self(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn load(a: &[f64]) -> Self {
+            use std::arch::x86_64::*;
+            assert!(a.len() >= 4);
+            Self(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+        }
+        #[inline(always)]
+        fn to_array(self) -> [f64; 4] {
+            use std::arch::x86_64::*;
+            let mut a = [0.0; 4];
+            unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
+            a
+        }
+        #[inline(always)]
+        fn add(self, b: Self) -> Self {
+            use std::arch::x86_64::*;
+            Self(unsafe { _mm256_add_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn mul(self, b: Self) -> Self {
+            use std::arch::x86_64::*;
+            Self(unsafe { _mm256_mul_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn mul_add(self, b: Self, c: Self) -> Self {
+            use std::arch::x86_64::*;
+            Self(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn mul_sub(self, b: Self, c: Self) -> Self {
+            use std::arch::x86_64::*;
+            Self(unsafe { _mm256_fmsub_pd(self.0, b.0, c.0) })
+        }
+        #[inline(always)]
+        fn sectoral<const J: usize>(self, x: f64) -> Self {
+            use std::arch::x86_64::*;
+            Self(unsafe {
+                match J {
+                    1 => _mm256_blend_pd::<0b1110>(self.0, _mm256_set_pd(0.0, 0.0, x, 0.0)),
+                    2 => _mm256_blend_pd::<0b1100>(self.0, _mm256_set_pd(0.0, x, 0.0, 0.0)),
+                    _ => _mm256_blend_pd::<0b1000>(self.0, _mm256_set1_pd(x)),
+                }
+            })
+        }
+        #[inline(always)]
+        fn transpose(m: [Self; 4]) -> [Self; 4] {
+            use std::arch::x86_64::*;
+            let [w, x, y, z] = m.map(|v| v.0);
+            unsafe {
+                let (a, b) = (_mm256_unpacklo_pd(w, x), _mm256_unpackhi_pd(w, x));
+                let (c, d) = (_mm256_unpacklo_pd(y, z), _mm256_unpackhi_pd(y, z));
+                [
+                    Self(_mm256_permute2f128_pd::<0x20>(a, c)),
+                    Self(_mm256_permute2f128_pd::<0x20>(b, d)),
+                    Self(_mm256_permute2f128_pd::<0x31>(a, c)),
+                    Self(_mm256_permute2f128_pd::<0x31>(b, d)),
+                ]
+            }
+        }
+    }
+
     /// What every row reads: the tables, the sectoral factors, `ρ`, `uρ` and `ρ²`.
-    pub(super) struct Rows<'a> {
+    pub(super) struct Rows<'a, L> {
         pub tab: &'a [RowChunk],
         pub diag: &'a [f64],
         pub rho: f64,
-        pub urho: __m256d,
-        pub rho2: __m256d,
+        pub urho: L,
+        pub rho2: L,
     }
 
     /// One group of four orders going down the rows: `ρⁿ Ā_nm` of rows `n − 1`, `n − 2` and
     /// the six degree sums.
-    struct Group {
-        p1: __m256d,
-        p2: __m256d,
-        acc: [__m256d; 6],
+    struct Group<L> {
+        p1: L,
+        p2: L,
+        acc: [L; 6],
     }
 
     /// Orders `4C .. 4C + 3` of a degree-`D` field: rows `4C ..= D` (the lanes are zero
     /// before), continuing the sectoral chain `sect` through rows `4C .. 4C + 3`; then the
-    /// per-order terms (`re`, `im`: `(s + i t)^m` at `m + 1`), added in order into `sums` or,
-    /// for `s0`, stored into `pot_terms[4C .. 4C + 4]`.
-    ///
-    /// # Safety
-    /// AVX2 present (the caller is compiled with it).
+    /// per-order terms (`re`, `im`: `(s + i t)^m` at `m + 1`), returned summed pairwise as
+    /// `[sg[2], s0p, sg[0], sg[1]]` and, for `s0`, stored into `pot_terms[4C .. 4C + 4]`.
     #[inline(always)]
-    pub(super) unsafe fn group<const D: usize, const C: usize>(
-        rows: &Rows,
+    pub(super) fn group<const D: usize, const C: usize, L: Lane4>(
+        rows: &Rows<L>,
         sect: &mut f64,
         re: &[f64; 13],
         im: &[f64; 13],
-        sums: &mut __m256d,
         pot_terms: &mut [f64; 12],
-    ) {
+    ) -> L {
         let base = 4 * C;
         let tab = &rows.tab[C * (D + 1)..(C + 1) * (D + 1)];
-        let zero = _mm256_setzero_pd();
+        let zero = L::splat(0.0);
         let mut g = Group {
             p1: zero,
             p2: zero,
             acc: [zero; 6],
         };
-        row::<0>(rows, &tab[base], base, sect, &mut g);
+        row::<0, L>(rows, &tab[base], base, sect, &mut g);
         if base < D {
-            row::<1>(rows, &tab[base + 1], base + 1, sect, &mut g);
+            row::<1, L>(rows, &tab[base + 1], base + 1, sect, &mut g);
         }
         if base + 1 < D {
-            row::<2>(rows, &tab[base + 2], base + 2, sect, &mut g);
+            row::<2, L>(rows, &tab[base + 2], base + 2, sect, &mut g);
         }
         if base + 2 < D {
-            row::<3>(rows, &tab[base + 3], base + 3, sect, &mut g);
+            row::<3, L>(rows, &tab[base + 3], base + 3, sect, &mut g);
         }
         for (n, t) in tab.iter().enumerate().skip(base + 4) {
-            row::<4>(rows, t, n, sect, &mut g);
+            row::<4, L>(rows, t, n, sect, &mut g);
         }
 
-        let at = |a: &[f64; 13], i: usize| _mm256_loadu_pd(a[i..i + 4].as_ptr());
+        let at = |a: &[f64; 13], i: usize| L::load(&a[i..i + 4]);
         let (rm, imm) = (at(re, base + 1), at(im, base + 1));
         let (rm1, im1) = (at(re, base), at(im, base));
-        let mf = _mm256_set_pd(
-            (base + 3) as f64,
-            (base + 2) as f64,
-            (base + 1) as f64,
-            base as f64,
-        );
+        let mf = L::from_array(std::array::from_fn(|l| (base + l) as f64));
         // C-type (C r + S i) and S-type (S r − C i) combinations.
-        let cr = |xc, xs, r, i| _mm256_add_pd(_mm256_mul_pd(xc, r), _mm256_mul_pd(xs, i));
-        let si = |xc, xs, r, i| _mm256_sub_pd(_mm256_mul_pd(xs, r), _mm256_mul_pd(xc, i));
+        let cr = |xc: L, xs: L, r: L, i: L| xc.mul_add(r, xs.mul(i));
+        let si = |xc: L, xs: L, r: L, i: L| xs.mul_sub(r, xc.mul(i));
         let acc = &g.acc;
-        let out = [
-            cr(acc[0], acc[1], rm, imm),
-            cr(acc[2], acc[3], rm, imm),
-            _mm256_mul_pd(mf, cr(acc[0], acc[1], rm1, im1)),
-            _mm256_mul_pd(mf, si(acc[0], acc[1], rm1, im1)),
-            // Lane l is order base + l − 1, whose (s + i t)^m is at index base + l.
-            cr(acc[4], acc[5], rm1, im1),
-        ];
-        let [t0, t1, t2, t3, t4] = out;
-        // [sg2, s0p, sg0, sg1] take the columns of the 4 × 4 transpose of (t4, t1, t2, t3) in
-        // turn: the terms of orders base, base + 1, … (sg2: one order lower). A column past
-        // order D adds terms of zero sums (±0) to them; lane 0 of t4, order −1, is +0 too.
-        let (a, b) = (_mm256_unpacklo_pd(t4, t1), _mm256_unpackhi_pd(t4, t1));
-        let (c, d) = (_mm256_unpacklo_pd(t2, t3), _mm256_unpackhi_pd(t2, t3));
-        let cols = [
-            _mm256_permute2f128_pd::<0x20>(a, c),
-            _mm256_permute2f128_pd::<0x20>(b, d),
-            _mm256_permute2f128_pd::<0x31>(a, c),
-            _mm256_permute2f128_pd::<0x31>(b, d),
-        ];
-        for (l, col) in cols.into_iter().enumerate() {
-            if base + l <= D + 1 {
-                *sums = _mm256_add_pd(*sums, col);
-            }
-        }
-        _mm256_storeu_pd(pot_terms[base..base + 4].as_mut_ptr(), t0);
+        let t0 = cr(acc[0], acc[1], rm, imm);
+        let t1 = cr(acc[2], acc[3], rm, imm);
+        let t2 = mf.mul(cr(acc[0], acc[1], rm1, im1));
+        let t3 = mf.mul(si(acc[0], acc[1], rm1, im1));
+        // Lane l is order base + l − 1, whose (s + i t)^m is at index base + l.
+        let t4 = cr(acc[4], acc[5], rm1, im1);
+        // [sg2, s0p, sg0, sg1] take the columns of the 4 × 4 transpose of (t4, t1, t2, t3): the
+        // terms of orders base, base + 1, … (sg2: one order lower). A column past order D + 1
+        // holds terms of zero sums (±0); lane 0 of t4, order −1, is +0 too.
+        let [c0, c1, c2, c3] = L::transpose([t4, t1, t2, t3]);
+        pot_terms[base..base + 4].copy_from_slice(&t0.to_array());
+        c0.add(c1).add(c2.add(c3))
     }
 
     /// Row `n` of a group, the `J`-th of it (`J = 4`: any later row): the recursion, with the
     /// sectoral value in lane `J` and zeros above it for `J < 4`, then the degree sums from
     /// `n = 2`.
     #[inline(always)]
-    unsafe fn row<const J: usize>(
-        rows: &Rows,
+    fn row<const J: usize, L: Lane4>(
+        rows: &Rows<L>,
         t: &RowChunk,
         n: usize,
         sect: &mut f64,
-        g: &mut Group,
+        g: &mut Group<L>,
     ) {
-        let ld = |a: &[f64; 4]| _mm256_load_pd(a.as_ptr());
         if J < 4 && n > 0 {
             *sect *= rows.diag[n] * rows.rho;
         }
         let p = if J == 0 {
-            _mm256_set_pd(0.0, 0.0, 0.0, *sect)
+            L::from_array([*sect, 0.0, 0.0, 0.0])
         } else {
-            let v = _mm256_sub_pd(
-                _mm256_mul_pd(_mm256_mul_pd(ld(&t.a), rows.urho), g.p1),
-                _mm256_mul_pd(_mm256_mul_pd(ld(&t.b), rows.rho2), g.p2),
-            );
-            match J {
-                1 => _mm256_blend_pd::<0b1110>(v, _mm256_set_pd(0.0, 0.0, *sect, 0.0)),
-                2 => _mm256_blend_pd::<0b1100>(v, _mm256_set_pd(0.0, *sect, 0.0, 0.0)),
-                3 => _mm256_blend_pd::<0b1000>(v, _mm256_set1_pd(*sect)),
-                _ => v,
+            let v = L::load(&t.a)
+                .mul(rows.urho)
+                .mul_sub(g.p1, L::load(&t.b).mul(rows.rho2).mul(g.p2));
+            if J < 4 {
+                v.sectoral::<J>(*sect)
+            } else {
+                v
             }
         };
         if n >= 2 {
             for (a, k) in g.acc.iter_mut().zip(&t.k) {
-                *a = _mm256_add_pd(*a, _mm256_mul_pd(p, ld(k)));
+                *a = p.mul_add(L::load(k), *a);
             }
         }
         (g.p2, g.p1) = (g.p1, p);

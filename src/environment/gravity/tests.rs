@@ -379,16 +379,17 @@ fn every_kernel_copy_is_bit_identical() {
     assert!(checked >= 5 * points().len() * 2, "{checked} comparisons");
 }
 
-/// The row-major AVX2 acceleration kernel (both copies: with the potential, and the
-/// acceleration alone) against the general one, bit for bit, with the
-/// fields it runs in the cases (GGM05C 4×4 and 8×8, GRAIL 8×8): pseudo-random directions over
-/// the sphere and close to the poles, the axes and the equator (signed zeros included), at
-/// radii from the reference radius out to 20 of them.
+/// The row kernel against the general one, with the fields it runs in the cases (GGM05C 4×4
+/// and 8×8, GRAIL 8×8): pseudo-random directions over the sphere and close to the poles, the
+/// axes and the equator (signed zeros included), at radii from the reference radius out to 20
+/// of them. Its copies (portable; AVX2 + FMA where the CPU has both) and what `evaluate` and
+/// `acceleration` return are the same bits; against the general kernel, which rounds
+/// differently (no fused operations, the orders summed one after another), the non-spherical
+/// acceleration agrees to 1e-14 of its size (worst seen 2.5e-15), the non-spherical potential,
+/// a sum that can cancel, to 1e-17 of the total potential (worst seen 2.4e-19), and the total
+/// acceleration to 2 ulp, 4.5e-16 relative (worst seen 2.0e-16).
 #[test]
-fn row_kernel_is_bit_identical_to_general() {
-    if !crate::math::cpu_has(crate::math::Simd::Avx2) {
-        return;
-    }
+fn row_kernel_copies_agree_and_match_the_general_kernel() {
     let load = |f: &str| {
         GravityField::from_gfc_file(format!("{}/data/{f}", env!("CARGO_MANIFEST_DIR"))).unwrap()
     };
@@ -422,34 +423,65 @@ fn row_kernel_is_bit_identical_to_general() {
         let c = (1.0 - u * u).sqrt();
         dirs.push(Vec3::new(c * lon.cos(), c * lon.sin(), u));
     }
-    let mut checked = 0;
+    let bits = |s: &GravitySample| {
+        let mut v = vec![s.potential.to_bits(), s.potential_nonspherical.to_bits()];
+        v.extend(s.acceleration.iter().map(|x| x.to_bits()));
+        v.extend(s.acceleration_nonspherical.iter().map(|x| x.to_bits()));
+        v
+    };
+    let (mut checked, mut worst_ns, mut worst_pot, mut worst_total) = (0, 0.0f64, 0.0f64, 0.0f64);
     for (field, d) in [(&ggm, 4), (&ggm, 8), (&grail, 8)] {
         let mut g = SphericalHarmonicGravity::new(field, d, d).unwrap();
         for k in [1.0, 1.0005, 1.05, 1.3, 2.0, 6.6, 20.0] {
             for dir in &dirs {
                 let r = (k * field.radius_m) * dir;
-                let all = g.every_kernel::<false>(&r);
-                let (_, general) = &all[0];
-                let (name, rows) = all.last().unwrap();
-                assert_eq!(*name, "rows avx2");
-                let bits = |s: &GravitySample| {
-                    let mut v = vec![s.potential.to_bits(), s.potential_nonspherical.to_bits()];
-                    v.extend(s.acceleration.iter().map(|x| x.to_bits()));
-                    v.extend(s.acceleration_nonspherical.iter().map(|x| x.to_bits()));
-                    v
-                };
-                assert_eq!(bits(general), bits(rows), "{} {d}x{d} at {r:?}", field.name);
-                // The acceleration-only copy of the row-major kernel, which this CPU runs.
-                let acc = g.acceleration(&r);
+                let rows = g.row_kernels(&r);
+                let (_, first) = &rows[0];
+                for (name, other) in &rows[1..] {
+                    assert_eq!(
+                        bits(first),
+                        bits(other),
+                        "{} {d}x{d} at {r:?}: {name}",
+                        field.name
+                    );
+                }
                 assert_eq!(
-                    acc.map(f64::to_bits),
-                    general.acceleration.map(f64::to_bits),
+                    bits(first),
+                    bits(&g.evaluate(&r)),
+                    "{} {d}x{d} at {r:?}",
+                    field.name
+                );
+                assert_eq!(
+                    first.acceleration.map(f64::to_bits),
+                    g.acceleration(&r).map(f64::to_bits),
                     "{} {d}x{d} at {r:?}: acceleration()",
                     field.name
                 );
+                let (_, general) = &g.every_kernel::<false>(&r)[0];
+                let ns = (first.acceleration_nonspherical - general.acceleration_nonspherical)
+                    .norm()
+                    / general.acceleration_nonspherical.norm();
+                // The non-spherical potential can cancel (a sum of signed terms): measured
+                // against the total potential.
+                let pot = (first.potential_nonspherical - general.potential_nonspherical).abs()
+                    / general.potential.abs();
+                let total = (first.acceleration - general.acceleration).norm()
+                    / general.acceleration.norm();
+                assert!(
+                    ns <= 1e-14 && pot <= 1e-17 && total <= 4.5e-16,
+                    "{} {d}x{d} at {r:?}: non-spherical {ns:e}, potential {pot:e}, total {total:e}",
+                    field.name
+                );
+                worst_ns = worst_ns.max(ns);
+                worst_pot = worst_pot.max(pot);
+                worst_total = worst_total.max(total);
                 checked += 1;
             }
         }
     }
     assert_eq!(checked, 3 * 7 * 408);
+    println!(
+        "worst relative difference: non-spherical acceleration {worst_ns:e}, non-spherical \
+         potential (of the total) {worst_pot:e}, total acceleration {worst_total:e}"
+    );
 }
