@@ -16,13 +16,18 @@ Each peer's distance from the JEOD reference rows of case 3B (`tests/data/RUN_3B
 36 rows between 0 and 28 800 s): the largest |r − r_ref| over the rows, metres.
 
 CPU times are best of `--repeat` (CPU time is the steady figure on a loaded machine; the load
-average is printed). Not part of CI.
+average is printed). The ratios are paired as well: each peer run sits next to a run of our 3B
+(astrodyn: before and after in alternate rounds; Basilisk: our 3B just before and just after
+it, averaged), and the median of those per-round ratios is printed beside the ratio of the bests,
+because a VM's speed can drift by tens of percent between the start and the end of the
+invocation. Not part of CI.
 """
 
 import argparse
 import csv
 import os
 import resource
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -85,6 +90,11 @@ def main():
     rows3b = bvb.read_rows(os.path.join(tmp, "3B.csv"))
     ours_rows = {r["time"]: bvb.vec(r, "eiPosition_m") for r in rows3b}
     dist = {"sixdof 3B": distance_from_rows(ours_rows, ref)}
+    paired = {}
+
+    def ours3b():
+        return cpu_of([args.exe, "run", "--case", "3B", "--quiet",
+                       "--out", os.path.join(tmp, "3B_pair.csv")])[0]
     first = rows3b[0]
     q0 = [first["q_eiToBody_s"], first["q_eiToBody_x"], first["q_eiToBody_y"], first["q_eiToBody_z"]]
     w0 = [first["bodyAngularVelocityWrtEi_rad_s_" + a] for a in ("Roll", "Pitch", "Yaw")]
@@ -94,11 +104,17 @@ def main():
         if not os.path.exists(PEER_EXE):
             subprocess.run(["cargo", "build", "--release"], cwd=PEER_DIR, check=True)
         cmd = [PEER_EXE, str(duration)] + [repr(x) for x in q0 + w0]
-        best, text = 1e9, None
-        for _ in range(args.repeat):
+        best, text, ratios = 1e9, None, []
+        for i in range(args.repeat):
+            if i % 2 == 0:
+                ours = ours3b()
             cpu, p = cpu_of(cmd, capture_output=True, text=True)
+            if i % 2 == 1:
+                ours = ours3b()
+            ratios.append(cpu / ours)
             best, text = min(best, cpu), p.stdout
         results["astrodyn"] = best
+        paired["astrodyn"] = ratios
         peer_rows = {}
         for line in text.splitlines():
             t, x, y, z = map(float, line.split(","))
@@ -121,11 +137,16 @@ def main():
         grav_csv = os.path.join(tmp, "field_basilisk.csv")
         bvb.write_basilisk_gravity(os.path.join(ROOT, "data", bvb.FIELD), grav_csv, bvb.DEGREE)
         inertia = [[1.02e8, -6.96e6, -5.48e6], [-6.96e6, 0.91e8, 5.90e5], [-5.48e6, 5.90e5, 1.64e8]]
-        runs = [bvb.run_basilisk(grav_csv, bvb.vec(first, "eiPosition_m"), bvb.vec(first, "eiVelocity_m_s"),
-                                 bvb.mrp_from_quaternion(q0), w0, inertia, 400000.0, pole_ra, pole_dec,
-                                 lst0, rate, duration, record_s=60.0)
-                for _ in range(args.repeat)]
+        runs, ratios = [], []
+        for _ in range(args.repeat):
+            before = ours3b()
+            runs.append(bvb.run_basilisk(grav_csv, bvb.vec(first, "eiPosition_m"),
+                                         bvb.vec(first, "eiVelocity_m_s"),
+                                         bvb.mrp_from_quaternion(q0), w0, inertia, 400000.0,
+                                         pole_ra, pole_dec, lst0, rate, duration, record_s=60.0))
+            ratios.append(runs[-1]["cpu_s"] / (0.5 * (before + ours3b())))
         results["Basilisk"] = min(r["cpu_s"] for r in runs)
+        paired["Basilisk"] = ratios
         bsk_rows = {round(t, 6): r for t, r in runs[0]["rows"]}
         dist["Basilisk 2.12.1"] = distance_from_rows(bsk_rows, ref)
 
@@ -139,11 +160,15 @@ def main():
     if "astrodyn" in results:
         a = results["astrodyn"]
         print(f"  astrodyn 0.2.0 on 3B (whole process)      {a:8.3f} s  {a / steps * 1e6:6.3f} µs/step"
-              f"   ratio astrodyn / sixdof 3B: {a / results['3B']:.2f}x (goal ≥ 4x)")
+              f"   ratio astrodyn / sixdof 3B: {a / results['3B']:.2f}x, paired "
+              f"{statistics.median(paired['astrodyn']):.2f}x "
+              f"({min(paired['astrodyn']):.2f}–{max(paired['astrodyn']):.2f}) (goal ≥ 4x)")
     if "Basilisk" in results:
         b = results["Basilisk"]
         print(f"  Basilisk 2.12.1 on 3B (ExecuteSimulation) {b:8.3f} s  {b / steps * 1e6:6.3f} µs/step"
-              f"   ratio Basilisk / sixdof 3B: {b / results['3B']:.1f}x (goal ≥ 15x)")
+              f"   ratio Basilisk / sixdof 3B: {b / results['3B']:.1f}x, paired "
+              f"{statistics.median(paired['Basilisk']):.1f}x "
+              f"({min(paired['Basilisk']):.1f}–{max(paired['Basilisk']):.1f}) (goal ≥ 15x)")
     print("distance from the JEOD 3B reference rows (largest |r - r_ref| over the rows present):")
     for k, (d, n) in dist.items():
         print(f"  {k:18s} {d:10.3e} m over {n} rows")
