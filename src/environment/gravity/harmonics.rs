@@ -278,14 +278,12 @@ impl SphericalHarmonicGravity {
     pub fn acceleration(&mut self, r_m: &Vec3) -> Vec3 {
         // The row-major kernel has a copy that returns the acceleration alone (nothing else
         // computed or stored).
+        // SAFETY: `rows_avx2_degree` is non-zero only with AVX2 and FMA detected.
         #[cfg(target_arch = "x86_64")]
-        if self.avx2_fma {
-            // SAFETY: AVX2 and FMA were detected on this CPU when the evaluator was built.
-            match self.rows_degree() {
-                4 => return unsafe { self.rows_acceleration_avx2::<4>(r_m) },
-                8 => return unsafe { self.rows_acceleration_avx2::<8>(r_m) },
-                _ => {}
-            }
+        match self.rows_avx2_degree() {
+            4 => return unsafe { self.rows_acceleration_avx2::<4>(r_m) },
+            8 => return unsafe { self.rows_acceleration_avx2::<8>(r_m) },
+            _ => {}
         }
         self.dispatch::<false>(r_m).acceleration
     }
@@ -314,14 +312,12 @@ impl SphericalHarmonicGravity {
     #[inline]
     fn dispatch<const GRAD: bool>(&mut self, r_m: &Vec3) -> GravitySample {
         if !GRAD {
+            // SAFETY: `rows_avx2_degree` is non-zero only with AVX2 and FMA detected.
             #[cfg(target_arch = "x86_64")]
-            if self.avx2_fma {
-                // SAFETY: AVX2 and FMA were detected on this CPU when the evaluator was built.
-                match self.rows_degree() {
-                    4 => return unsafe { self.rows_avx2::<4>(r_m) },
-                    8 => return unsafe { self.rows_avx2::<8>(r_m) },
-                    _ => {}
-                }
+            match self.rows_avx2_degree() {
+                4 => return unsafe { self.rows_avx2::<4>(r_m) },
+                8 => return unsafe { self.rows_avx2::<8>(r_m) },
+                _ => {}
             }
             match self.rows_degree() {
                 4 => return self.rows_portable::<4>(r_m),
@@ -335,6 +331,17 @@ impl SphericalHarmonicGravity {
             return unsafe { self.sized_avx2::<GRAD>(r_m) };
         }
         self.sized::<GRAD>(r_m)
+    }
+
+    /// [`Self::rows_degree`] where the row kernel's AVX2 + FMA copy runs (detected at
+    /// construction), else 0.
+    #[cfg(target_arch = "x86_64")]
+    fn rows_avx2_degree(&self) -> usize {
+        if self.avx2_fma {
+            self.rows_degree()
+        } else {
+            0
+        }
     }
 
     /// The degree of the row-major kernel when it serves this evaluator's potential and
