@@ -696,6 +696,9 @@ impl SphericalHarmonicGravity {
 /// lanes that carry four orders: always inlined, so every row and lane index is a constant and
 /// the loops unroll.
 mod lanes {
+    #[cfg(target_arch = "x86_64")]
+    use std::arch::x86_64::*;
+
     use super::RowChunk;
 
     /// Four `f64` lanes and the row kernel's operations on them, each the same IEEE operation
@@ -778,50 +781,41 @@ mod lanes {
         // which run only where the CPU has both.
         #[inline(always)]
         fn splat(x: f64) -> Self {
-            use std::arch::x86_64::*;
             Self(unsafe { _mm256_set1_pd(x) })
         }
         #[inline(always)]
         fn from_array(a: [f64; 4]) -> Self {
-            use std::arch::x86_64::*;
             Self(unsafe { _mm256_loadu_pd(a.as_ptr()) })
         }
         #[inline(always)]
         fn load(a: &[f64]) -> Self {
-            use std::arch::x86_64::*;
             assert!(a.len() >= 4);
             Self(unsafe { _mm256_loadu_pd(a.as_ptr()) })
         }
         #[inline(always)]
         fn to_array(self) -> [f64; 4] {
-            use std::arch::x86_64::*;
             let mut a = [0.0; 4];
             unsafe { _mm256_storeu_pd(a.as_mut_ptr(), self.0) };
             a
         }
         #[inline(always)]
         fn add(self, b: Self) -> Self {
-            use std::arch::x86_64::*;
             Self(unsafe { _mm256_add_pd(self.0, b.0) })
         }
         #[inline(always)]
         fn mul(self, b: Self) -> Self {
-            use std::arch::x86_64::*;
             Self(unsafe { _mm256_mul_pd(self.0, b.0) })
         }
         #[inline(always)]
         fn mul_add(self, b: Self, c: Self) -> Self {
-            use std::arch::x86_64::*;
             Self(unsafe { _mm256_fmadd_pd(self.0, b.0, c.0) })
         }
         #[inline(always)]
         fn mul_sub(self, b: Self, c: Self) -> Self {
-            use std::arch::x86_64::*;
             Self(unsafe { _mm256_fmsub_pd(self.0, b.0, c.0) })
         }
         #[inline(always)]
         fn sectoral<const J: usize>(self, x: f64) -> Self {
-            use std::arch::x86_64::*;
             Self(unsafe {
                 match J {
                     1 => _mm256_blend_pd::<0b1110>(self.0, _mm256_set_pd(0.0, 0.0, x, 0.0)),
@@ -832,7 +826,6 @@ mod lanes {
         }
         #[inline(always)]
         fn transpose(m: [Self; 4]) -> [Self; 4] {
-            use std::arch::x86_64::*;
             let [w, x, y, z] = m.map(|v| v.0);
             unsafe {
                 let (a, b) = (_mm256_unpacklo_pd(w, x), _mm256_unpackhi_pd(w, x));
