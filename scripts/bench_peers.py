@@ -82,19 +82,21 @@ def main():
     tmp = tempfile.mkdtemp(prefix="bench_peers_")
     results = {}
 
+    def run_ours(case):
+        """CPU s of one run of our `case`, its rows written to tmp/CASE.csv."""
+        out = os.path.join(tmp, f"{case}.csv")
+        return cpu_of([args.exe, "run", "--case", case, "--quiet", "--out", out])[0]
+
+    def ours3b():
+        return run_ours("3B")
+
     # This project.
     for case in ("3B", "FULL"):
-        out = os.path.join(tmp, f"{case}.csv")
-        cmd = [args.exe, "run", "--case", case, "--quiet", "--out", out]
-        results[case] = min(cpu_of(cmd)[0] for _ in range(args.repeat))
+        results[case] = min(run_ours(case) for _ in range(args.repeat))
     rows3b = bvb.read_rows(os.path.join(tmp, "3B.csv"))
     ours_rows = {r["time"]: bvb.vec(r, "eiPosition_m") for r in rows3b}
     dist = {"sixdof 3B": distance_from_rows(ours_rows, ref)}
     paired = {}
-
-    def ours3b():
-        return cpu_of([args.exe, "run", "--case", "3B", "--quiet",
-                       "--out", os.path.join(tmp, "3B_pair.csv")])[0]
     first = rows3b[0]
     q0 = [first["q_eiToBody_s"], first["q_eiToBody_x"], first["q_eiToBody_y"], first["q_eiToBody_z"]]
     w0 = [first["bodyAngularVelocityWrtEi_rad_s_" + a] for a in ("Roll", "Pitch", "Yaw")]
