@@ -25,7 +25,10 @@
 //!   report's sample output.
 //! * **Integration.** Barometric (90–105 km) and diffusion (above 105 km) integrals by composite
 //!   Gauss–Legendre quadrature on the MET cells 90/105/125/160/200/300/500/1 500/2 500 km with
-//!   4, 5, 6, 6, 6, 6, 6, 6 points (the last cell used is truncated at the altitude).
+//!   4, 5, 6, 6, 6, 6, 6, 6 points (the last cell used is truncated at the altitude). A whole
+//!   cell's integral depends on T∞ alone, so it comes from a piecewise Chebyshev series in T∞
+//!   fitted to the quadrature at start-up (`cell_table`: within 2.9e-15 of it, the quadrature's
+//!   own rounding level); only the truncated cell is integrated at each evaluation.
 //! * **Against the reference.** Density agrees with the NESC 6B reference rows to 1.6e-6
 //!   (with the reference's lower-boundary factor, rounded to 2.1926e-5), provided the
 //!   caller does as the reference: the atmosphere (density *and* wind ω ẑ_J2000 × r) evaluated
@@ -40,6 +43,8 @@ use super::AtmosphereError;
 use crate::frames::geodetic::Geodetic;
 use crate::frames::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
 use crate::math::{self, floor_f64, rem_euclid_exact, wrap_pi};
+
+mod cell_table;
 
 /// Lowest altitude of the model, m.
 pub const MET_MIN_ALTITUDE_M: f64 = 90_000.0;
@@ -886,17 +891,21 @@ const CELL_EDGES: [f64; 9] = [
 const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
 
 /// ∫ g/T dz over each MET diffusion cell (index 1..8) below `z`, (m/s²)·km/K: whole cells
-/// by their precomputed nodes, the cell containing `z` up to `z`, `None` above `z`. The
-/// diffusion integral from 105 km and the hydrogen one from 500 km are sums of these, so no
-/// cell is integrated twice.
-fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
+/// from `whole` ([`cell_table::whole_cells`]) or, without it, by their precomputed nodes, the
+/// cell containing `z` up to `z`, `None` above `z`. The diffusion integral from 105 km and the
+/// hydrogen one from 500 km are sums of these, so no cell is integrated twice.
+fn cell_integrals_g_over_t(
+    profile: &Profile,
+    z: f64,
+    whole: Option<&[f64; 8]>,
+) -> [Option<f64>; 8] {
     let cells = cell_nodes();
     let (lo, hi) = (&CELL_EDGES[..8], &CELL_EDGES[1..]);
     let truncated = (1..8)
         .find(|&i| lo[i] < z && z < hi[i])
         .map(|i| CellNodes::new(CELL_ORDER[i], lo[i], z, gravity));
     let used: [Option<&CellNodes>; 8] = std::array::from_fn(|i| {
-        if i == 0 || lo[i] >= z {
+        if i == 0 || lo[i] >= z || (z >= hi[i] && whole.is_some()) {
             None
         } else if z >= hi[i] {
             Some(&cells[i])
@@ -904,7 +913,13 @@ fn cell_integrals_g_over_t(profile: &Profile, z: f64) -> [Option<f64>; 8] {
             truncated.as_ref()
         }
     });
-    profile.integrate_cells(&used)
+    let mut out = profile.integrate_cells(&used);
+    if let Some(w) = whole {
+        for i in (1..8).filter(|&i| z >= hi[i]) {
+            out[i] = Some(w[i]);
+        }
+    }
+    out
 }
 
 /// ∫ g/T dz from `CELL_EDGES[first]` to `z`: the cells' integrals summed in altitude order.
@@ -922,8 +937,14 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let z1 = z.min(Z_BARO);
     let m1 = mol_weight(z1);
     let t1 = profile.temperature(z1);
+    // The whole cells' integrals from the table where it has them (above 105 km).
+    let whole = if z1 == Z_BARO {
+        cell_table::whole_cells(t_inf)
+    } else {
+        None
+    };
     let baro = if z1 == Z_BARO {
-        cell_nodes()[0].integrate(&profile)
+        whole.map_or_else(|| cell_nodes()[0].integrate(&profile), |w| w[0])
     } else {
         CellNodes::new(4, 90.0, z1, |x| mol_weight(x) * gravity(x)).integrate(&profile)
     };
@@ -944,7 +965,7 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let mut mean_mol = m1;
     if z > Z_BARO {
         // Diffusion equation (eq. 5) from 105 km.
-        let cells = cell_integrals_g_over_t(&profile, z);
+        let cells = cell_integrals_g_over_t(&profile, z, whole.as_ref());
         let i1 = sum_from(&cells, 1) / R_GAS;
         let ratio = t1 / temperature;
         for k in [I_N2, I_O2, I_O, I_AR, I_HE] {
@@ -1249,7 +1270,7 @@ mod tests {
             let p = Profile::new(t_inf);
             for k in 0..=600 {
                 let z = 90.0 + 2410.0 * k as f64 / 600.0;
-                let got = cell_integrals_g_over_t(&p, z);
+                let got = cell_integrals_g_over_t(&p, z, None);
                 for i in 0..8 {
                     let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
                     let want = if i == 0 || lo >= z {
@@ -1264,6 +1285,41 @@ mod tests {
                         "T∞ {t_inf}, z {z}, cell {i}"
                     );
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn tabulated_whole_cells_leave_the_truncated_cell_to_the_quadrature() {
+        // With the table, the whole cells are its values and the truncated one is still its
+        // own integral bit for bit; without it, everything is the quadrature's. The two differ
+        // by the table's accuracy only, so the diffusion integrals (sums) and the density too.
+        for t_inf in [590.0, 731.3, 1000.0, 1466.6, 2000.0, 2999.0] {
+            let p = Profile::new(t_inf);
+            let w = cell_table::whole_cells(t_inf).expect("in the table");
+            for k in 0..=600 {
+                let z = 105.5 + 2394.0 * k as f64 / 600.0;
+                let with = cell_integrals_g_over_t(&p, z, Some(&w));
+                let without = cell_integrals_g_over_t(&p, z, None);
+                for i in 1..8 {
+                    let whole = z >= CELL_EDGES[i + 1];
+                    match (with[i], without[i]) {
+                        (Some(a), Some(b)) if whole => {
+                            assert_eq!(a.to_bits(), w[i].to_bits(), "T∞ {t_inf}, z {z}, cell {i}");
+                            assert!(((a - b) / b).abs() <= 1e-14, "T∞ {t_inf}, z {z}, cell {i}");
+                        }
+                        (Some(a), Some(b)) => {
+                            assert_eq!(a.to_bits(), b.to_bits(), "T∞ {t_inf}, z {z}, cell {i}")
+                        }
+                        (None, None) => assert!(CELL_EDGES[i] >= z),
+                        other => panic!("T∞ {t_inf}, z {z}, cell {i}: {other:?}"),
+                    }
+                }
+                let (a, b) = (sum_from(&with, 1), sum_from(&without, 1));
+                assert!(
+                    ((a - b) / b).abs() <= 1e-14,
+                    "T∞ {t_inf}, z {z}: {a} vs {b}"
+                );
             }
         }
     }
