@@ -27,7 +27,7 @@
 //!   Gauss–Legendre quadrature on the MET cells 90/105/125/160/200/300/500/1 500/2 500 km with
 //!   4, 5, 6, 6, 6, 6, 6, 6 points (the last cell used is truncated at the altitude). A whole
 //!   cell's integral depends on T∞ alone, so it comes from a piecewise Chebyshev series in T∞
-//!   fitted to the quadrature at start-up (`cell_table`: within 2.9e-15 of it, the quadrature's
+//!   fitted to the quadrature at start-up (`cell_table`: within 2.4e-15 of it, the quadrature's
 //!   own rounding level); only the truncated cell is integrated at each evaluation.
 //! * **Against the reference.** Density agrees with the NESC 6B reference rows to 1.6e-6
 //!   (with the reference's lower-boundary factor, rounded to 2.1926e-5), provided the
