@@ -608,16 +608,36 @@ impl Profile {
     }
 
     fn temperature(&self, z: f64) -> f64 {
+        match self.atan_argument_at(z) {
+            Some(x) => self.above_from_atan(math::atan_n([x])[0]),
+            None => self.below_z_x(z),
+        }
+    }
+
+    /// Eq. 18's arctangent argument at `z` if `z` is above Z_X (or NaN), else `None`.
+    #[inline(always)]
+    fn atan_argument_at(&self, z: f64) -> Option<f64> {
         let d = z - Z_X;
         if d <= 0.0 {
-            // Eqs. 12, 14–17.
-            let d2 = d * d;
-            self.tx + self.gx * d + self.dt * (Self::K3 * d2 * d + Self::K4 * d2 * d2)
+            None
         } else {
-            // Eq. 18.
             let d25 = d * d * d.sqrt();
-            self.tx + self.a * math::atan_n([self.q * d * (1.0 + 4.5e-6 * d25)])[0]
+            Some(self.q * d * (1.0 + 4.5e-6 * d25))
         }
+    }
+
+    /// Eq. 18's temperature from its arctangent.
+    #[inline(always)]
+    fn above_from_atan(&self, atan: f64) -> f64 {
+        self.tx + self.a * atan
+    }
+
+    /// Eqs. 12, 14–17: the temperature at `z` ≤ Z_X.
+    #[inline(always)]
+    fn below_z_x(&self, z: f64) -> f64 {
+        let d = z - Z_X;
+        let d2 = d * d;
+        self.tx + self.gx * d + self.dt * (Self::K3 * d2 * d + Self::K4 * d2 * d2)
     }
 
     /// `numerator / T` at each node, [`Profile::temperature`]'s operations on the node's
@@ -658,9 +678,14 @@ impl Profile {
 impl Profile {
     /// [`CellNodes::integrate`] of each cell, bit for bit, with the arctangents of all the
     /// cells wholly above Z_X taken in one pass (independent lanes, so the vector unit runs
-    /// them back to back instead of one cell's latency at a time).
-    fn integrate_cells(&self, cells: &[Option<&CellNodes>; 8]) -> [Option<f64>; 8] {
-        let mut args = [0.0; 8 * MAX_NODES];
+    /// them back to back instead of one cell's latency at a time), and with them the
+    /// arctangent of `extra` if given (the local temperature's: [`Profile::temperature`]'s).
+    fn integrate_cells(
+        &self,
+        cells: &[Option<&CellNodes>; 8],
+        extra: Option<f64>,
+    ) -> ([Option<f64>; 8], Option<f64>) {
+        let mut args = [0.0; 8 * MAX_NODES + 1];
         let mut len = 0;
         for c in cells.iter().flatten().filter(|c| c.side == Side::Above) {
             for n in &c.nodes[..c.order] {
@@ -668,9 +693,14 @@ impl Profile {
                 len += 1;
             }
         }
+        if let Some(x) = extra {
+            args[len] = x;
+            len += 1;
+        }
         math::atan_slice(&mut args[..len]);
+        let extra_atan = extra.map(|_| args[len - 1]);
         let mut next = 0;
-        cells.map(|c| {
+        let integrals = cells.map(|c| {
             c.map(|c| {
                 if c.side != Side::Above {
                     return c.integrate(self);
@@ -682,7 +712,8 @@ impl Profile {
                 next += c.order;
                 c.rule_sum(&f)
             })
-        })
+        });
+        (integrals, extra_atan)
     }
 }
 
@@ -893,12 +924,13 @@ const CELL_ORDER: [usize; 8] = [4, 5, 6, 6, 6, 6, 6, 6];
 /// ∫ g/T dz over each MET diffusion cell (index 1..8) below `z`, (m/s²)·km/K: whole cells
 /// from `whole` ([`cell_table::whole_cells`]) or, without it, by their precomputed nodes, the
 /// cell containing `z` up to `z`, `None` above `z`. The diffusion integral from 105 km and the
-/// hydrogen one from 500 km are sums of these, so no cell is integrated twice.
+/// hydrogen one from 500 km are sums of these, so no cell is integrated twice. Also the
+/// temperature at `z`, [`Profile::temperature`]'s value, its arctangent taken with the cells'.
 fn cell_integrals_g_over_t(
     profile: &Profile,
     z: f64,
     whole: Option<&[f64; 8]>,
-) -> [Option<f64>; 8] {
+) -> ([Option<f64>; 8], f64) {
     let cells = cell_nodes();
     let (lo, hi) = (&CELL_EDGES[..8], &CELL_EDGES[1..]);
     let truncated = (1..8)
@@ -913,13 +945,17 @@ fn cell_integrals_g_over_t(
             truncated.as_ref()
         }
     });
-    let mut out = profile.integrate_cells(&used);
+    let (mut out, atan_z) = profile.integrate_cells(&used, profile.atan_argument_at(z));
     if let Some(w) = whole {
         for i in (1..8).filter(|&i| z >= hi[i]) {
             out[i] = Some(w[i]);
         }
     }
-    out
+    let temperature = match atan_z {
+        Some(a) => profile.above_from_atan(a),
+        None => profile.below_z_x(z),
+    };
+    (out, temperature)
 }
 
 /// ∫ g/T dz from `CELL_EDGES[first]` to `z`: the cells' integrals summed in altitude order.
@@ -931,7 +967,6 @@ fn sum_from(cells: &[Option<f64>; 8], first: usize) -> f64 {
 /// `t_inf`, then the seasonal-latitudinal variations.
 fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64) -> MetState {
     let profile = Profile::new(t_inf);
-    let temperature = profile.temperature(z);
 
     // Barometric equation (eq. 1) from 90 km to min(z, 105 km).
     let z1 = z.min(Z_BARO);
@@ -961,11 +996,17 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     n[I_HE] = Q_HE * n_nominal;
     n[I_H] = 0.0;
 
+    // Above 105 km the diffusion cells' integrals, and with them the local temperature.
+    let (cells, temperature) = if z > Z_BARO {
+        let (c, t) = cell_integrals_g_over_t(&profile, z, whole.as_ref());
+        (Some(c), t)
+    } else {
+        (None, profile.temperature(z))
+    };
     let mut density = rho1;
     let mut mean_mol = m1;
-    if z > Z_BARO {
+    if let Some(cells) = cells {
         // Diffusion equation (eq. 5) from 105 km.
-        let cells = cell_integrals_g_over_t(&profile, z, whole.as_ref());
         let i1 = sum_from(&cells, 1) / R_GAS;
         let ratio = t1 / temperature;
         for k in [I_N2, I_O2, I_O, I_AR, I_HE] {
@@ -1270,7 +1311,12 @@ mod tests {
             let p = Profile::new(t_inf);
             for k in 0..=600 {
                 let z = 90.0 + 2410.0 * k as f64 / 600.0;
-                let got = cell_integrals_g_over_t(&p, z, None);
+                let (got, temperature) = cell_integrals_g_over_t(&p, z, None);
+                assert_eq!(
+                    temperature.to_bits(),
+                    p.temperature(z).to_bits(),
+                    "T∞ {t_inf}, z {z}"
+                );
                 for i in 0..8 {
                     let (lo, hi) = (CELL_EDGES[i], CELL_EDGES[i + 1]);
                     let want = if i == 0 || lo >= z {
@@ -1299,8 +1345,8 @@ mod tests {
             let w = cell_table::whole_cells(t_inf).expect("in the table");
             for k in 0..=600 {
                 let z = 105.5 + 2394.0 * k as f64 / 600.0;
-                let with = cell_integrals_g_over_t(&p, z, Some(&w));
-                let without = cell_integrals_g_over_t(&p, z, None);
+                let (with, _) = cell_integrals_g_over_t(&p, z, Some(&w));
+                let (without, _) = cell_integrals_g_over_t(&p, z, None);
                 for i in 1..8 {
                     let whole = z >= CELL_EDGES[i + 1];
                     match (with[i], without[i]) {
