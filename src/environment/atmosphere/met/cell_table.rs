@@ -9,16 +9,17 @@
 //!
 //! Accuracy: interpolation at the Chebyshev points of [`PIECES`] pieces of [`PIECE_K`] K each,
 //! degree [`DEGREE`], reproduces the quadrature to its own rounding level — the tests check ≤
-//! 1e-14 relative for every cell at 40 000 temperatures; the measured maximum is 2.4e-15. Outside [`T_LO`, `T_LO` + `PIECES`·`PIECE_K`] (or for a non-finite T∞) there is no
-//! table value and the caller integrates every cell.
+//! 1e-14 relative for every cell at 40 000 temperatures; the measured maximum is 2.4e-15.
+//! Outside [`T_LO`, `T_LO` + `PIECES`·`PIECE_K`] (or for a non-finite T∞) there is no table value
+//! and the caller integrates every cell.
 
 use std::sync::OnceLock;
 
 use super::{cell_nodes, Profile};
 use crate::math;
 
-/// Lowest tabulated exospheric temperature, K (the model's T∞ stays above ≈ 590 K even at
-/// solar minimum).
+/// Lowest tabulated exospheric temperature, K (T∞ stays above ≈ 590 K for any F10.7 ≥ 65; a
+/// lower one, which MET's input ranges allow, takes the quadrature).
 pub(super) const T_LO: f64 = 500.0;
 /// Width of one piece of the table, K.
 pub(super) const PIECE_K: f64 = 62.5;
