@@ -608,21 +608,21 @@ impl Profile {
     }
 
     fn temperature(&self, z: f64) -> f64 {
-        match self.atan_argument_at(z) {
+        let d = z - Z_X;
+        match self.atan_argument_at(d) {
             Some(x) => self.above_from_atan(math::atan_n([x])[0]),
-            None => self.below_z_x(z),
+            None => self.below_from_shape(d, shape(d)),
         }
     }
 
-    /// Eq. 18's arctangent argument at `z` if `z` is above Z_X (or NaN), else `None`.
+    /// Eq. 18's arctangent argument at `d = z − Z_X` if above Z_X (or NaN), else `None`.
     #[inline(always)]
-    fn atan_argument_at(&self, z: f64) -> Option<f64> {
-        let d = z - Z_X;
+    fn atan_argument_at(&self, d: f64) -> Option<f64> {
+        // The operations of `atan_argument` on a node at `d` (a NaN `d` takes this branch).
         if d <= 0.0 {
             None
         } else {
-            let d25 = d * d * d.sqrt();
-            Some(self.q * d * (1.0 + 4.5e-6 * d25))
+            Some(self.q * d * shape(d))
         }
     }
 
@@ -632,12 +632,10 @@ impl Profile {
         self.tx + self.a * atan
     }
 
-    /// Eqs. 12, 14–17: the temperature at `z` ≤ Z_X.
+    /// Eqs. 12, 14–17: the temperature at `d = z − Z_X` ≤ 0 from its [`shape`].
     #[inline(always)]
-    fn below_z_x(&self, z: f64) -> f64 {
-        let d = z - Z_X;
-        let d2 = d * d;
-        self.tx + self.gx * d + self.dt * (Self::K3 * d2 * d + Self::K4 * d2 * d2)
+    fn below_from_shape(&self, d: f64, shape: f64) -> f64 {
+        self.tx + self.gx * d + self.dt * shape
     }
 
     /// `numerator / T` at each node, [`Profile::temperature`]'s operations on the node's
@@ -645,7 +643,7 @@ impl Profile {
     /// taken first, all together (four to a vector where the CPU allows, the same values).
     #[inline(always)]
     fn integrand<const N: usize>(&self, nodes: &[Node; N], side: Side) -> [f64; N] {
-        let below = |n: &Node| n.numerator / (self.tx + self.gx * n.d + self.dt * n.shape);
+        let below = |n: &Node| n.numerator / self.below_from_shape(n.d, n.shape);
         match side {
             Side::Below => nodes.map(|n| below(&n)),
             Side::Above => {
@@ -671,7 +669,7 @@ impl Profile {
     /// `numerator / T` at a node above Z_X from its arctangent.
     #[inline(always)]
     fn above(&self, n: &Node, atan: f64) -> f64 {
-        n.numerator / (self.tx + self.a * atan)
+        n.numerator / self.above_from_atan(atan)
     }
 }
 
@@ -730,8 +728,19 @@ enum Side {
 /// Most nodes of a cell (the 6-point rule).
 const MAX_NODES: usize = 6;
 
-/// A quadrature node: `d = z − Z_X`, the altitude-only factor of the temperature profile
-/// (`K3 d³ + K4 d⁴` below Z_X, `1 + 4.5e-6 d^2.5` above) and the numerator of the integrand
+/// The altitude-only factor of the temperature profile at `d = z − Z_X`: `K3 d³ + K4 d⁴` below
+/// Z_X (eqs. 14–17), `1 + 4.5e-6 d^2.5` above (eq. 18).
+#[inline(always)]
+fn shape(d: f64) -> f64 {
+    if d <= 0.0 {
+        let d2 = d * d;
+        Profile::K3 * d2 * d + Profile::K4 * d2 * d2
+    } else {
+        1.0 + 4.5e-6 * (d * d * d.sqrt())
+    }
+}
+
+/// A quadrature node: `d = z − Z_X`, its [`shape`] and the numerator of the integrand
 /// (gravity, or mean molecular mass × gravity in the barometric cell).
 #[derive(Debug, Clone, Copy, Default)]
 struct Node {
@@ -759,15 +768,9 @@ impl CellNodes {
         let h = 0.5 * (hi - lo);
         let node = |z: f64| {
             let d = z - Z_X;
-            let shape = if d <= 0.0 {
-                let d2 = d * d;
-                Profile::K3 * d2 * d + Profile::K4 * d2 * d2
-            } else {
-                1.0 + 4.5e-6 * (d * d * d.sqrt())
-            };
             Node {
                 d,
-                shape,
+                shape: shape(d),
                 numerator: numerator(z),
             }
         };
@@ -945,7 +948,8 @@ fn cell_integrals_g_over_t(
             truncated.as_ref()
         }
     });
-    let (mut out, atan_z) = profile.integrate_cells(&used, profile.atan_argument_at(z));
+    let d = z - Z_X;
+    let (mut out, atan_z) = profile.integrate_cells(&used, profile.atan_argument_at(d));
     if let Some(w) = whole {
         for i in (1..8).filter(|&i| z >= hi[i]) {
             out[i] = Some(w[i]);
@@ -953,7 +957,7 @@ fn cell_integrals_g_over_t(
     }
     let temperature = match atan_z {
         Some(a) => profile.above_from_atan(a),
-        None => profile.below_z_x(z),
+        None => profile.below_from_shape(d, shape(d)),
     };
     (out, temperature)
 }
@@ -972,16 +976,15 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
     let z1 = z.min(Z_BARO);
     let m1 = mol_weight(z1);
     let t1 = profile.temperature(z1);
-    // The whole cells' integrals from the table where it has them (above 105 km).
-    let whole = if z1 == Z_BARO {
-        cell_table::whole_cells(t_inf)
+    // Above 105 km the barometric cell is whole, and the whole cells' integrals come from the
+    // table where it has them.
+    let (whole, baro) = if z1 == Z_BARO {
+        let whole = cell_table::whole_cells(t_inf);
+        let baro = whole.map_or_else(|| cell_nodes()[0].integrate(&profile), |w| w[0]);
+        (whole, baro)
     } else {
-        None
-    };
-    let baro = if z1 == Z_BARO {
-        whole.map_or_else(|| cell_nodes()[0].integrate(&profile), |w| w[0])
-    } else {
-        CellNodes::new(4, 90.0, z1, |x| mol_weight(x) * gravity(x)).integrate(&profile)
+        let cell = CellNodes::new(4, 90.0, z1, |x| mol_weight(x) * gravity(x));
+        (None, cell.integrate(&profile))
     };
     let rho1 = RHO90_T90_OVER_M90 * (m1 / t1) * (-baro / R_GAS).exp();
 
