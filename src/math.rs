@@ -304,72 +304,89 @@ pub fn cpu_has(level: Simd) -> bool {
     }
 }
 
-/// [`clenshaw3`] of three vectors' X, Y, Z series, each vector with its own argument `x[v]`,
-/// from a lane layout: `c[v][k]` holds degree k's coefficients `[x, y, z, 0]`. Every lane is
-/// [`clenshaw3`]'s operations in its order, so each of the first three lanes is its result bit
-/// for bit; four lanes to a vector, the three recurrences run as three vector chains.
+/// [`clenshaw3`] of `V` vectors of four series each, each vector with its own argument
+/// `x[v]`, from a lane layout: `c[v][k]` holds degree k's coefficients of the vector's four
+/// series (the ephemeris: `[x, y, z, 0]` of a body, V = 3). Every lane is [`clenshaw`]'s
+/// operations in its order, so each lane is that series' result bit for bit; four lanes to a
+/// vector, the recurrences run as V vector chains.
 ///
-/// The three series must have the same length; a shorter one may be padded with zero
-/// high-degree coefficients without changing a bit: through the padding b₁ = b₂ = +0, the
-/// state [`clenshaw3`] starts from (0 + 2x·0 − 0 = +0 for either sign of 2x·0).
+/// The series must have the same length; a shorter one may be padded with zero high-degree
+/// coefficients without changing a bit: through the padding b₁ = b₂ = +0, the state
+/// [`clenshaw`] starts from (0 + 2x·0 − 0 = +0 for either sign of 2x·0).
 #[inline(always)]
-pub fn clenshaw_lanes3(c: [&[[f64; 4]]; 3], x: [f64; 3]) -> [[f64; 4]; 3] {
+pub fn clenshaw_lanes<const V: usize>(c: [&[[f64; 4]]; V], x: [f64; V]) -> [[f64; 4]; V] {
+    let n = c[0].len();
+    // One length, known to the compiler: the indexing below needs no checks.
+    let c = c.map(|s| &s[..n]);
     let two_x = x.map(|x| 2.0 * x);
-    let (mut b1, mut b2) = ([[0.0; 4]; 3], [[0.0; 4]; 3]);
-    let it = c[0][1..].iter().zip(&c[1][1..]).zip(&c[2][1..]).rev();
-    for ((k0, k1), k2) in it {
-        let k = [k0, k1, k2];
-        let b0: [[f64; 4]; 3] = std::array::from_fn(|v| {
-            std::array::from_fn(|l| k[v][l] + two_x[v] * b1[v][l] - b2[v][l])
+    let (mut b1, mut b2) = ([[0.0; 4]; V], [[0.0; 4]; V]);
+    for k in (1..n).rev() {
+        let b0: [[f64; 4]; V] = std::array::from_fn(|v| {
+            std::array::from_fn(|l| c[v][k][l] + two_x[v] * b1[v][l] - b2[v][l])
         });
         (b1, b2) = (b0, b1);
     }
     std::array::from_fn(|v| std::array::from_fn(|l| (x[v] * b1[v][l] - b2[v][l]) + c[v][0][l]))
 }
 
-/// [`clenshaw_lanes3`] with each vector's four lanes in one AVX register (the compiler's own
-/// vectorisation of the arrays drops the unused fourth lane and shuffles the other nine across
+/// [`clenshaw_lanes`] with each vector's four lanes in one AVX register (the compiler's own
+/// vectorisation of the arrays drops an unused fourth lane and shuffles the others across
 /// registers at every degree). The same IEEE operations per lane, separate multiply and add.
 ///
 /// # Safety
 /// The CPU must support AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-pub unsafe fn clenshaw_lanes3_avx(c: [&[[f64; 4]]; 3], x: [f64; 3]) -> [[f64; 4]; 3] {
+pub unsafe fn clenshaw_lanes_avx<const V: usize>(
+    c: [&[[f64; 4]]; V],
+    x: [f64; V],
+) -> [[f64; 4]; V] {
     use std::arch::x86_64::*;
-    // SAFETY (the loads): each `[f64; 4]` is four consecutive f64, read unaligned.
-    let ld = |p: &[f64; 4]| unsafe { _mm256_loadu_pd(p.as_ptr()) };
-    let xv = x.map(|x| _mm256_set1_pd(x));
-    let two_x = x.map(|x| _mm256_set1_pd(2.0 * x));
-    let zero = _mm256_setzero_pd();
-    let step = |k: &[f64; 4], v: usize, b1: __m256d, b2: __m256d| {
-        _mm256_sub_pd(_mm256_add_pd(ld(k), _mm256_mul_pd(two_x[v], b1)), b2)
-    };
-    let (mut b1, mut b2) = ([zero; 3], [zero; 3]);
-    // Two degrees a pass, b1 and b2 trading roles instead of being copied.
-    let pairs = |v: usize| c[v][1..].rchunks_exact(2);
-    for ((p0, p1), p2) in pairs(0).zip(pairs(1)).zip(pairs(2)) {
-        let p = [p0, p1, p2];
-        for v in 0..3 {
-            b2[v] = step(&p[v][1], v, b1[v], b2[v]);
-            b1[v] = step(&p[v][0], v, b2[v], b1[v]);
+    /// One degree: `k + 2x b₁ − b₂`.
+    #[inline(always)]
+    fn step(k: &[f64; 4], two_x: __m256d, b1: __m256d, b2: __m256d) -> __m256d {
+        // SAFETY: `k` is four consecutive f64, read unaligned; the caller has AVX.
+        unsafe {
+            _mm256_sub_pd(
+                _mm256_add_pd(_mm256_loadu_pd(k.as_ptr()), _mm256_mul_pd(two_x, b1)),
+                b2,
+            )
         }
     }
-    if let [r0] = pairs(0).remainder() {
-        let r = [r0, &pairs(1).remainder()[0], &pairs(2).remainder()[0]];
-        let b0: [__m256d; 3] = std::array::from_fn(|v| step(r[v], v, b1[v], b2[v]));
-        (b1, b2) = (b0, b1);
+    let n = c[0].len();
+    // Plain loops rather than array maps here: those are not inlined into this function.
+    let (mut xv, mut two_x) = ([_mm256_setzero_pd(); V], [_mm256_setzero_pd(); V]);
+    for v in 0..V {
+        assert_eq!(c[v].len(), n, "series of one length");
+        xv[v] = _mm256_set1_pd(x[v]);
+        two_x[v] = _mm256_set1_pd(2.0 * x[v]);
     }
-    std::array::from_fn(|v| {
+    let (mut b1, mut b2) = ([_mm256_setzero_pd(); V], [_mm256_setzero_pd(); V]);
+    // Two degrees a pass, b1 and b2 trading roles instead of being copied.
+    let mut k = n - 1;
+    while k >= 2 {
+        for v in 0..V {
+            b2[v] = step(&c[v][k], two_x[v], b1[v], b2[v]);
+            b1[v] = step(&c[v][k - 1], two_x[v], b2[v], b1[v]);
+        }
+        k -= 2;
+    }
+    if k == 1 {
+        for v in 0..V {
+            let b0 = step(&c[v][1], two_x[v], b1[v], b2[v]);
+            (b1[v], b2[v]) = (b0, b1[v]);
+        }
+    }
+    let mut out = [[0.0; 4]; V];
+    for v in 0..V {
         let s = _mm256_add_pd(
             _mm256_sub_pd(_mm256_mul_pd(xv[v], b1[v]), b2[v]),
-            ld(&c[v][0]),
+            _mm256_loadu_pd(c[v][0].as_ptr()),
         );
-        let mut out = [0.0; 4];
-        // SAFETY: `out` is four f64.
-        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), s) };
-        out
-    })
+        // SAFETY: `out[v]` is four f64.
+        unsafe { _mm256_storeu_pd(out[v].as_mut_ptr(), s) };
+    }
+    out
 }
 
 /// d/dx Σ c_k T_k(x) = Σ_{k≥1} k c_k U_{k−1}(x), by Clenshaw's recurrence for the U series.
@@ -533,11 +550,11 @@ mod tests {
                 _ => [rnd(), rnd(), rnd()],
             };
             let c = [&lanes[0][..], &lanes[1][..], &lanes[2][..]];
-            let mut kernels = vec![clenshaw_lanes3(c, x)];
+            let mut kernels = vec![clenshaw_lanes(c, x)];
             #[cfg(target_arch = "x86_64")]
             if cpu_has(Simd::Avx) {
                 // SAFETY: AVX is present.
-                kernels.push(unsafe { clenshaw_lanes3_avx(c, x) });
+                kernels.push(unsafe { clenshaw_lanes_avx(c, x) });
             }
             for got in kernels {
                 for v in 0..3 {

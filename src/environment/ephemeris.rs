@@ -161,7 +161,7 @@ pub struct Ephemeris {
     coeffs: Vec<f64>,
     /// Subinterval length of each body, s: `record_s / n_sub`.
     sub_s: [f64; 3],
-    /// The positions-only evaluation's copy of the coefficients ([`crate::math::clenshaw_lanes3`]'s
+    /// The positions-only evaluation's copy of the coefficients ([`crate::math::clenshaw_lanes`]'s
     /// layout): per record, per body, per subinterval, `n_lanes` degrees of `[x, y, z, 0]`, each
     /// body's series padded with zero high-degree terms to the longest one's length.
     lanes: Vec<[f64; 4]>,
@@ -409,12 +409,12 @@ impl Ephemeris {
         #[cfg(target_arch = "x86_64")]
         let p = if self.avx {
             // SAFETY: AVX was detected on this CPU when the ephemeris was loaded.
-            unsafe { crate::math::clenshaw_lanes3_avx(c, x) }
+            unsafe { crate::math::clenshaw_lanes_avx(c, x) }
         } else {
-            crate::math::clenshaw_lanes3(c, x)
+            crate::math::clenshaw_lanes(c, x)
         };
         #[cfg(not(target_arch = "x86_64"))]
-        let p = crate::math::clenshaw_lanes3(c, x);
+        let p = crate::math::clenshaw_lanes(c, x);
         p.map(|p| Vec3::new(p[0], p[1], p[2]))
     }
 

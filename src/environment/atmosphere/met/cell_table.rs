@@ -30,9 +30,9 @@ pub(super) const PIECES: usize = 40;
 /// so the evaluation, small; one piece (960 bytes) is all a run touches for a while.
 pub(super) const DEGREE: usize = 9;
 
-/// The eight cells' series of one piece in [`math::clenshaw_lanes3`]'s lane layout: vector
-/// `i / 4`, lane `i % 4` holds cell `i`; the third vector is zero.
-type Piece = [[[f64; 4]; DEGREE + 1]; 3];
+/// The eight cells' series of one piece in [`math::clenshaw_lanes`]'s lane layout: vector
+/// `i / 4`, lane `i % 4` holds cell `i`.
+type Piece = [[[f64; 4]; DEGREE + 1]; 2];
 
 struct Table {
     pieces: Vec<Piece>,
@@ -79,12 +79,7 @@ fn table() -> &'static Table {
                     (s + comp) * (scale / n as f64)
                 };
                 let piece: Piece = std::array::from_fn(|v| {
-                    std::array::from_fn(|k| {
-                        std::array::from_fn(|l| match 4 * v + l {
-                            cell @ 0..8 => coefficient(cell, k),
-                            _ => 0.0,
-                        })
-                    })
+                    std::array::from_fn(|k| std::array::from_fn(|l| coefficient(4 * v + l, k)))
                 });
                 piece
             })
@@ -110,16 +105,16 @@ pub(super) fn whole_cells(t_inf: f64) -> Option<[f64; 8]> {
     let x = 2.0 * (u - p as f64) - 1.0;
     let t = table();
     let piece = &t.pieces[p];
-    let c = [&piece[0][..], &piece[1][..], &piece[2][..]];
+    let c = [&piece[0][..], &piece[1][..]];
     #[cfg(target_arch = "x86_64")]
     let v = if t.avx {
         // SAFETY: AVX was detected on this CPU when the table was built.
-        unsafe { math::clenshaw_lanes3_avx(c, [x; 3]) }
+        unsafe { math::clenshaw_lanes_avx(c, [x; 2]) }
     } else {
-        math::clenshaw_lanes3(c, [x; 3])
+        math::clenshaw_lanes(c, [x; 2])
     };
     #[cfg(not(target_arch = "x86_64"))]
-    let v = math::clenshaw_lanes3(c, [x; 3]);
+    let v = math::clenshaw_lanes(c, [x; 2]);
     Some(std::array::from_fn(|i| v[i / 4][i % 4]))
 }
 
@@ -198,8 +193,8 @@ mod tests {
             let p = (u as usize).min(PIECES - 1);
             let x = 2.0 * (u - p as f64) - 1.0;
             let piece = &t.pieces[p];
-            let c = [&piece[0][..], &piece[1][..], &piece[2][..]];
-            let portable = math::clenshaw_lanes3(c, [x; 3]);
+            let c = [&piece[0][..], &piece[1][..]];
+            let portable = math::clenshaw_lanes(c, [x; 2]);
             let got = whole_cells(t_inf).unwrap();
             for i in 0..8 {
                 assert_eq!(
