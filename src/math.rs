@@ -11,9 +11,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 mod atan;
-mod trig;
 pub use atan::{atan, atan_n, atan_slice};
-pub use trig::{atan2, cos, sin, sin_cos};
 
 pub type Vec3 = Vector3<f64>;
 pub type Mat3 = Matrix3<f64>;
@@ -96,19 +94,19 @@ pub fn skew(a: &Vec3) -> Mat3 {
 
 /// Elementary frame rotation about X by `a` (passive).
 pub fn rot_x(a: f64) -> Mat3 {
-    let (s, c) = sin_cos(a);
+    let (s, c) = a.sin_cos();
     Mat3::new(1.0, 0.0, 0.0, 0.0, c, s, 0.0, -s, c)
 }
 
 /// Elementary frame rotation about Y by `a` (passive).
 pub fn rot_y(a: f64) -> Mat3 {
-    let (s, c) = sin_cos(a);
+    let (s, c) = a.sin_cos();
     Mat3::new(c, 0.0, -s, 0.0, 1.0, 0.0, s, 0.0, c)
 }
 
 /// Elementary frame rotation about Z by `a` (passive).
 pub fn rot_z(a: f64) -> Mat3 {
-    let (s, c) = sin_cos(a);
+    let (s, c) = a.sin_cos();
     Mat3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
 }
 

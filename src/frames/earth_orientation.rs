@@ -223,7 +223,7 @@ pub fn nutation_angles_rad(t: f64) -> (f64, f64) {
     for term in iau1980_terms() {
         let m = &term.multipliers;
         let arg = m[0] * a[0] + m[1] * a[1] + m[2] * a[2] + m[3] * a[3] + m[4] * a[4];
-        let (s, c) = crate::math::sin_cos(arg);
+        let (s, c) = arg.sin_cos();
         dpsi += (term.dpsi[0] + term.dpsi[1] * t) * s;
         deps += (term.deps[0] + term.deps[1] * t) * c;
     }
@@ -546,7 +546,7 @@ impl EarthOrientation {
         };
         let entry = Self::refresh(self, pn_t_sim, cache);
         let gast_rad = gast_rad(&entry.pn, self.time.ut1_j2000_s(t_sim));
-        let t_j2000_to_pef = entry.t_j2000_to_pef(crate::math::sin_cos(gast_rad));
+        let t_j2000_to_pef = entry.t_j2000_to_pef(gast_rad.sin_cos());
         let t_j2000_to_fixed = match &self.polar_motion {
             Some(pm) => pm.t_pef_to_fixed() * t_j2000_to_pef,
             None => t_j2000_to_pef,

@@ -94,8 +94,8 @@ impl Ellipsoid {
         let (sl, cl) = (num / hl, den / hl);
         let alt = p * cl + z * sl - a * (1.0 - e2 * sl * sl).sqrt();
         Geodetic {
-            lat_rad: crate::math::atan2(num, den),
-            lon_rad: crate::math::atan2(r.y, r.x),
+            lat_rad: num.atan2(den),
+            lon_rad: r.y.atan2(r.x),
             alt_m: alt,
         }
     }

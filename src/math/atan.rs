@@ -19,7 +19,7 @@ use std::f64::consts::{FRAC_PI_2, FRAC_PI_4};
 
 /// `[atan(k/8), π/2 − atan(k/8)]` as hi/lo pairs, k = 0…8 (computed with mpmath at 200 bits,
 /// each hi the nearest double, each lo the nearest double to the remainder).
-pub(super) const ATAN_HI: [f64; 18] = [
+const ATAN_HI: [f64; 18] = [
     0.0,
     0.124_354_994_546_761_44,
     0.244_978_663_126_864_14,
@@ -39,7 +39,7 @@ pub(super) const ATAN_HI: [f64; 18] = [
     0.851_966_327_173_272_1,
     FRAC_PI_4,
 ];
-pub(super) const ATAN_LO: [f64; 18] = [
+const ATAN_LO: [f64; 18] = [
     0.0,
     -3.125_324_142_453_938_3e-18,
     1.069_875_561_873_445_1e-17,
@@ -90,7 +90,7 @@ const BIG_THRESHOLDS: [f64; 8] = [
 /// `(atan u − u)/u³` in z = u², Estrin's scheme (z ≤ 2⁻⁸: its rounding only touches the
 /// tail, three orders below the result's last bit).
 #[inline(always)]
-pub(super) fn taylor_tail(z: f64) -> f64 {
+fn taylor_tail(z: f64) -> f64 {
     let z2 = z * z;
     let z4 = z2 * z2;
     let a01 = TAYLOR[1].mul_add(z, TAYLOR[0]);

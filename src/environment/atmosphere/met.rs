@@ -478,12 +478,12 @@ pub fn solar_angles_memo(
     let (declination, greenwich_hour_angle) = match model {
         SolarPositionModel::Reference => {
             let fmjd = day.days_since_1956 + fraction_of_day;
-            let lambda = 0.017_202_8 * fmjd + 0.0335 * math::sin(0.017_202 * (fmjd - 3.0)) - 1.407;
+            let lambda = 0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407;
             // Exactly `rem_euclid` (the argument is a few hundred radians), without `fmod`.
             let lambda = rem_euclid_exact(lambda, TAU);
-            let (sin_lambda, cos_lambda) = math::sin_cos(lambda);
+            let (sin_lambda, cos_lambda) = lambda.sin_cos();
             let declination = (sin_lambda * day.sin_eps).asin();
-            let right_ascension = math::atan2(day.cos_eps * sin_lambda, cos_lambda);
+            let right_ascension = (day.cos_eps * sin_lambda).atan2(cos_lambda);
             let minutes = fraction_of_day * 1440.0;
             let gmst_deg = day.gmst_0h_deg + 0.250_684_477 * minutes;
             (
@@ -495,10 +495,10 @@ pub fn solar_angles_memo(
             let n = jd_midnight + fraction_of_day - JD_J2000;
             let l = rem_euclid_exact(280.460 + 0.985_647_4 * n, 360.0);
             let g = rem_euclid_exact(357.528 + 0.985_600_3 * n, 360.0) * deg;
-            let lambda = (l + 1.915 * math::sin(g) + 0.020 * math::sin(2.0 * g)) * deg;
+            let lambda = (l + 1.915 * g.sin() + 0.020 * (2.0 * g).sin()) * deg;
             let eps = (23.439 - 0.000_000_4 * n) * deg;
-            let declination = (math::sin(eps) * math::sin(lambda)).asin();
-            let alpha = math::atan2(math::cos(eps) * math::sin(lambda), math::cos(lambda));
+            let declination = (eps.sin() * lambda.sin()).asin();
+            let alpha = (eps.cos() * lambda.sin()).atan2(lambda.cos());
             let e = wrap_pi(l * deg - alpha);
             let minutes = fraction_of_day * 1440.0;
             (declination, wrap_pi((minutes / 4.0 - 180.0) * deg + e))
@@ -524,16 +524,15 @@ fn day_terms(day_index: f64) -> DayTerms {
     let year_frac = day_of_year / TROPICAL_YEAR_D;
     let tau_s = year_frac
         + 0.1145
-            * ((0.5 * (1.0 + math::sin(TAU * year_frac + 342.3_f64.to_radians()))).powf(2.16)
-                - 0.5);
+            * ((0.5 * (1.0 + (TAU * year_frac + 342.3_f64.to_radians()).sin())).powf(2.16) - 0.5);
     let semiannual_factors = [
-        0.349 + 0.206 * math::sin(TAU * tau_s + 226.5_f64.to_radians()),
-        math::sin(2.0 * TAU * tau_s + 247.6_f64.to_radians()),
+        0.349 + 0.206 * (TAU * tau_s + 226.5_f64.to_radians()).sin(),
+        (2.0 * TAU * tau_s + 247.6_f64.to_radians()).sin(),
     ];
     DayTerms {
         day_index,
-        sin_eps: math::sin(eps),
-        cos_eps: math::cos(eps),
+        sin_eps: eps.sin(),
+        cos_eps: eps.cos(),
         days_since_1956: jd_midnight - 2_435_838.5,
         gmst_0h_deg: 99.690_983_3
             + 36_000.768_92 * t_centuries
@@ -560,11 +559,11 @@ fn exospheric_temperature(
     const GAMMA: f64 = 0.750_491_6;
     let theta = 0.5 * (latitude + declination).abs();
     let eta = 0.5 * (latitude - declination).abs();
-    let tau = wrap_pi(hour_angle + BETA + P * math::sin(hour_angle + GAMMA));
+    let tau = wrap_pi(hour_angle + BETA + P * (hour_angle + GAMMA).sin());
     let pow25 = |x: f64| x * x * x.sqrt();
-    let s_theta = pow25(math::sin(theta));
-    let c_eta = pow25(math::cos(eta));
-    let c_tau = math::cos(0.5 * tau).powi(3);
+    let s_theta = pow25(theta.sin());
+    let c_eta = pow25(eta.cos());
+    let c_tau = (0.5 * tau).cos().powi(3);
     let tl = tc * (1.0 + R * (s_theta + c_tau * (c_eta - s_theta)));
     // Eqs. 23–25: semiannual variation (its date factor from the solar angles).
     let [f0, f1] = semiannual_factors;
@@ -1045,14 +1044,14 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
         // Lower thermosphere, eqs. 26–28: total density only.
         let dz = z - 90.0;
         let s = 0.014 * dz * (-0.0013 * dz * dz).exp();
-        let p = math::sin(TAU * year_frac + TAU * 100.0 / TROPICAL_YEAR_D);
-        let sl = math::sin(latitude);
+        let p = (TAU * year_frac + TAU * 100.0 / TROPICAL_YEAR_D).sin();
+        let sl = latitude.sin();
         density *= 10f64.powf(s * p * sl * sl * latitude.signum());
     } else if z > 440.0 {
         // Helium, eq. 29, faired (eqs. 30, 31, on the logarithms) between 440 and 500 km.
         let a = 0.65 * (declination / OBLIQUITY_HE).abs();
         let b = 0.5 * latitude * declination.signum();
-        let d_log_he = a * (math::sin(FRAC_PI_4 - b).powi(3) - math::sin(FRAC_PI_4).powi(3));
+        let d_log_he = a * ((FRAC_PI_4 - b).sin().powi(3) - FRAC_PI_4.sin().powi(3));
         let he_before = n[I_HE];
         let rho_before = density;
         let he_after = he_before * 10f64.powf(d_log_he);
@@ -1062,7 +1061,7 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
             n[I_HE] = he_after;
             density = rho_after;
         } else {
-            let c = math::cos(FRAC_PI_2 * (z - 440.0) / 60.0).powi(2);
+            let c = (FRAC_PI_2 * (z - 440.0) / 60.0).cos().powi(2);
             n[I_HE] = he_after * (he_before / he_after).powf(c);
             density = rho_after * (rho_before / rho_after).powf(c);
         }
