@@ -11,6 +11,11 @@ round. Not part of CI.
 A binary built from an older checkout may need that checkout's case files and data: give its
 directory after a colon (`/path/to/old/sixdof:/path/to/old/checkout`); the runs take place there
 with `--data-dir data`.
+
+Besides the median of the paired ratios, the least CPU time of each binary and its lower
+quartile are compared: interference only ever adds time, so on a host whose speed swings by
+tens of per cent within a minute (the development VM), the least of many short runs
+(`--duration 3600`, 30 rounds) resolves a few per cent where the paired median cannot.
 """
 import argparse
 import os
@@ -32,6 +37,7 @@ def main():
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--case", required=True)
     ap.add_argument("--rounds", type=int, default=9)
+    ap.add_argument("--duration", type=float, help="run this many seconds of the case (default: all)")
     ap.add_argument("binaries", nargs="+", help="EXE or EXE:CHECKOUT_DIR; the first is the base")
     args = ap.parse_args()
     if args.rounds < 1:
@@ -53,6 +59,8 @@ def main():
             exe, cwd = runs[j]
             t0 = children_cpu_s()
             cmd = [exe, "--data-dir", "data", "run", "--case", args.case, "-o", out, "--quiet"]
+            if args.duration is not None:
+                cmd += ["--duration", str(args.duration)]
             r = subprocess.run(cmd, cwd=cwd, stderr=subprocess.PIPE, text=True)
             if r.returncode != 0:
                 sys.exit(f"{' '.join(cmd)} (in {cwd}) failed: {r.stderr.strip()}")
@@ -61,11 +69,16 @@ def main():
         os.remove(out)
     print(f"case {args.case}, {args.rounds} rounds, load average "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    def lower_quartile(x):
+        return sorted(x)[len(x) // 4]
+
     for j, (exe, _) in enumerate(runs):
         ratios = [t / t0 for t, t0 in zip(times[j], times[0])]
-        print(f"  {exe}: CPU s min {min(times[j]):.3f} median {statistics.median(times[j]):.3f}; "
+        print(f"  {exe}: CPU s min {min(times[j]):.4f} median {statistics.median(times[j]):.4f}; "
               f"ratio to the first: median {statistics.median(ratios):.3f} "
-              f"(range {min(ratios):.3f}–{max(ratios):.3f})")
+              f"(range {min(ratios):.3f}–{max(ratios):.3f}), of the least "
+              f"{min(times[j]) / min(times[0]):.3f}, of the lower quartiles "
+              f"{lower_quartile(times[j]) / lower_quartile(times[0]):.3f}")
 
 
 if __name__ == "__main__":
