@@ -329,6 +329,18 @@ pub fn clenshaw_lanes<const V: usize>(c: [&[[f64; 4]]; V], x: [f64; V]) -> [[f64
     std::array::from_fn(|v| std::array::from_fn(|l| (x[v] * b1[v][l] - b2[v][l]) + c[v][0][l]))
 }
 
+/// [`clenshaw_lanes`] by the fastest copy this CPU runs: [`clenshaw_lanes_avx`] where AVX is
+/// present (std caches the detection), else the portable one; the same values either way.
+#[inline(always)]
+pub fn clenshaw_lanes_best<const V: usize>(c: [&[[f64; 4]]; V], x: [f64; V]) -> [[f64; 4]; V] {
+    #[cfg(target_arch = "x86_64")]
+    if cpu_has(Simd::Avx) {
+        // SAFETY: AVX is present (checked above).
+        return unsafe { clenshaw_lanes_avx(c, x) };
+    }
+    clenshaw_lanes(c, x)
+}
+
 /// [`clenshaw_lanes`] with each vector's four lanes in one AVX register (the compiler's own
 /// vectorisation of the arrays drops an unused fourth lane and shuffles the others across
 /// registers at every degree). The same IEEE operations per lane, separate multiply and add.

@@ -169,9 +169,6 @@ pub struct Ephemeris {
     /// Index of each body's first subinterval within a record's lanes, and their total.
     sub_base: [usize; 3],
     subs_per_record: usize,
-    /// Whether this CPU runs AVX: the lane kernel is then compiled for it (four lanes to a
-    /// register; the same operations, so the same values).
-    avx: bool,
 }
 
 impl Ephemeris {
@@ -295,7 +292,6 @@ impl Ephemeris {
             n_lanes,
             sub_base,
             subs_per_record,
-            avx: crate::math::cpu_has(crate::math::Simd::Avx),
         })
     }
 
@@ -406,15 +402,7 @@ impl Ephemeris {
     #[inline]
     fn positions_in_record(&self, i: usize, t: f64) -> [Vec3; 3] {
         let (c, x) = self.lane_segments(i, t);
-        #[cfg(target_arch = "x86_64")]
-        let p = if self.avx {
-            // SAFETY: AVX was detected on this CPU when the ephemeris was loaded.
-            unsafe { crate::math::clenshaw_lanes_avx(c, x) }
-        } else {
-            crate::math::clenshaw_lanes(c, x)
-        };
-        #[cfg(not(target_arch = "x86_64"))]
-        let p = crate::math::clenshaw_lanes(c, x);
+        let p = crate::math::clenshaw_lanes_best(c, x);
         p.map(|p| Vec3::new(p[0], p[1], p[2]))
     }
 

@@ -36,8 +36,6 @@ type Piece = [[[f64; 4]; DEGREE + 1]; 2];
 
 struct Table {
     pieces: Vec<Piece>,
-    #[cfg(target_arch = "x86_64")]
-    avx: bool,
 }
 
 /// The quadrature of all eight whole cells at `t_inf` (the values the table is fitted to).
@@ -84,11 +82,7 @@ fn table() -> &'static Table {
                 piece
             })
             .collect();
-        Table {
-            pieces,
-            #[cfg(target_arch = "x86_64")]
-            avx: math::cpu_has(math::Simd::Avx),
-        }
+        Table { pieces }
     })
 }
 
@@ -106,15 +100,7 @@ pub(super) fn whole_cells(t_inf: f64) -> Option<[f64; 8]> {
     let t = table();
     let piece = &t.pieces[p];
     let c = [&piece[0][..], &piece[1][..]];
-    #[cfg(target_arch = "x86_64")]
-    let v = if t.avx {
-        // SAFETY: AVX was detected on this CPU when the table was built.
-        unsafe { math::clenshaw_lanes_avx(c, [x; 2]) }
-    } else {
-        math::clenshaw_lanes(c, [x; 2])
-    };
-    #[cfg(not(target_arch = "x86_64"))]
-    let v = math::clenshaw_lanes(c, [x; 2]);
+    let v = math::clenshaw_lanes_best(c, [x; 2]);
     Some(std::array::from_fn(|i| v[i / 4][i % 4]))
 }
 
