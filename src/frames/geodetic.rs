@@ -74,15 +74,14 @@ impl Ellipsoid {
         let p = norm(r.x, r.y);
         let z = r.z;
         // Bowring's iteration on the direction (cos β, sin β) of the parametric latitude of the
-        // foot point, kept as a unit vector: no trigonometry in the loop, and no tan β to blow
-        // up at the poles (p = 0 gives cos β = 0 exactly).
+        // foot point, kept as a unit vector: no trigonometry, and no tan β to blow up at the
+        // poles (p = 0 gives cos β = 0 exactly).
         let h0 = norm(a * z, b * p);
         let (sb, cb) = ((a * z) / h0, (b * p) / h0);
         // The normal's direction (num, den) from β, twice, with one update of β between, and no
-        // convergence test: the iteration converges cubically, so the first direction is off by
-        // up to 0.05 m of latitude (at 40 000 km; millimetres in low orbit) and the second by
-        // round-off only (within 2e-16 rad and 3 ulp of height of the iterate run to its fixed
-        // point, measured over 27 000 points from −1 km to 40 000 km).
+        // convergence test: the iteration converges cubically. The first direction is off by
+        // up to 1.3 mm of latitude (angle × |r|) at 400 km and 0.27 m at 40 000 km; the second
+        // by round-off only (see the test against the iteration run to its fixed point).
         let normal = |sb: f64, cb: f64| (z + ep2 * b * sb * sb * sb, p - e2 * a * cb * cb * cb);
         let (sn, cn) = normal(sb, cb);
         let sn = (1.0 - self.f) * sn;
