@@ -252,6 +252,35 @@ pub fn clenshaw(c: &[f64], x: f64) -> f64 {
     (x * b1 - b2) + c[0]
 }
 
+/// The Chebyshev series of degree N − 1 through `f` at the N Chebyshev points of the first kind
+/// of [−1, 1] (θ_j = π (j + ½) / N, x_j = cos θ_j), for each of the M values `f` returns:
+/// c_k = (2 / N) Σ_j f(x_j) cos(k θ_j), c_0 halved, each sum compensated so the coefficients
+/// carry the samples' precision. For [`clenshaw`] (per value) or, regrouped, [`clenshaw_lanes`].
+pub fn chebyshev_interpolate<const N: usize, const M: usize>(
+    mut f: impl FnMut(f64) -> [f64; M],
+) -> [[f64; N]; M] {
+    let theta: [f64; N] =
+        std::array::from_fn(|j| std::f64::consts::PI * (j as f64 + 0.5) / N as f64);
+    let samples = theta.map(|t| f(t.cos()));
+    std::array::from_fn(|value| {
+        std::array::from_fn(|k| {
+            let (mut s, mut comp) = (0.0f64, 0.0f64);
+            for (fj, tj) in samples.iter().zip(&theta) {
+                let term = fj[value] * (k as f64 * tj).cos();
+                let t = s + term;
+                comp += if s.abs() >= term.abs() {
+                    (s - t) + term
+                } else {
+                    (term - t) + s
+                };
+                s = t;
+            }
+            let scale = if k == 0 { 1.0 } else { 2.0 };
+            (s + comp) * (scale / N as f64)
+        })
+    })
+}
+
 /// [`clenshaw`] of three series at once (the same operations per series, so the same
 /// result; interleaved, the three recurrences run in parallel in the CPU).
 #[inline]

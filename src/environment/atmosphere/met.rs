@@ -18,7 +18,9 @@
 //!   is the low-precision Astronomical-Almanac routine of the report (§3.4, eqs. 32–40), which
 //!   reproduces the report's sample calculation. They differ by ≲ 0.01° in declination and
 //!   ≲ 0.05° in hour angle, ≲ 2e-4 in density. Both count `d` (eqs. 24, 28) as the whole day
-//!   number of the year, 1 on 1 January (see [`SolarAngles::day_of_year`]).
+//!   number of the year, 1 on 1 January (see [`SolarAngles::day_of_year`]). Either routine is
+//!   fitted once per UTC day by a Chebyshev series in the time of day, which [`solar_angles`]
+//!   evaluates (within the direct evaluation's own rounding; 6B's density moves ≤ 6e-14).
 //! * **Typographical fixes.** Eq. 11 prints `Tx = a + b T∞ + c exp(k T∞)`; Jacchia (1970) and
 //!   the reference have `Tx = a + b T∞ − c exp(−k T∞)` (the printed form gives Tx > T∞). Eq. 7's
 //!   sixth coefficient is printed 1.0544e-6; 1.5044e-6 (Jacchia, reference) reproduces the
@@ -242,7 +244,18 @@ struct DayTerms {
     gmst_0h_deg: f64,
     day_of_year: f64,
     semiannual_factors: [f64; 2],
+    /// The solar routine these terms' fit belongs to.
+    model: SolarPositionModel,
+    /// The routine's angles over this day as Chebyshev series in `2 f − 1` (`f` the fraction
+    /// of the day): the declination, and the Greenwich hour angle less `2π f` (the mean solar
+    /// day's turn), unwrapped over the day; see [`solar_angles`].
+    sun_fit: [[f64; SUN_FIT_POINTS]; 2],
 }
+
+/// Points (degree + 1) of the per-day fit of the solar angles. The angles' k-th derivative per
+/// day is of order (2π · 2 / 365.25)^k rad (the annual and semiannual terms), so the series'
+/// terms fall below 1e-19 rad past degree 7; the tests measure the fit against the routine.
+const SUN_FIT_POINTS: usize = 9;
 
 /// Valid input ranges of MET-V2.0 (NASA/TM-2002-211786, Table 1 "INDATA array definition"):
 /// daily F10.7 0–400, its six-rotation mean 0–250 (1e-22 W m⁻² Hz⁻¹), ap 0–400, Kp 0–9.
@@ -449,33 +462,74 @@ fn year_start_days(days_since_1970: i64) -> i64 {
 const JD_1970: f64 = 2_440_587.5;
 
 /// Solar declination, Greenwich hour angle and day-of-year count at UTC `utc_j2000_s`.
+///
+/// The angles are the solar routine's ([`solar_angles_direct`]) interpolated over each UTC
+/// day by a degree-8 Chebyshev series fitted to the routine at the start of the day (why: MET
+/// needs them at every integration step, and the routine's sine, sine-cosine, arcsine and
+/// arctangent are a fifth of MET's work; the series is eight multiply-adds). The fit differs
+/// from the directly evaluated routine only by that evaluation's own rounding of its large
+/// arguments, which the smooth series does not follow: in the Reference routine the Sun's
+/// unreduced longitude (≈ 300–900 rad) and the sidereal angle (≈ 4e4°), ≤ 1.2e-13 rad in
+/// declination and 5.4e-13 rad in hour angle over 1950–2100; in MetV2 the Julian date
+/// (ulp 4.7e-10 d), ≤ 3.5e-12 rad (the tests). Every path, memo or not, takes these values.
 pub fn solar_angles(utc_j2000_s: f64, model: SolarPositionModel) -> SolarAngles {
     solar_angles_memo(utc_j2000_s, model, &mut MetDayMemo::default())
 }
 
-/// [`solar_angles`] with the date's terms taken from `memo` when it holds the same UTC day
-/// (and stored there otherwise).
+/// [`solar_angles`] with the date's terms and fit taken from `memo` when it holds the same UTC
+/// day and routine (and stored there otherwise).
 pub fn solar_angles_memo(
     utc_j2000_s: f64,
     model: SolarPositionModel,
     memo: &mut MetDayMemo,
 ) -> SolarAngles {
-    // Split into whole UTC days (since 1970-01-01) and the fraction of the day, keeping the
-    // fraction exact from the seconds count rather than from a Julian date.
-    let secs_since_1970 = utc_j2000_s + (JD_J2000 - JD_1970) * SECONDS_PER_DAY;
-    let day_index = floor_f64(secs_since_1970 / SECONDS_PER_DAY);
-    let fraction_of_day = (secs_since_1970 - day_index * SECONDS_PER_DAY) / SECONDS_PER_DAY;
-    let jd_midnight = JD_1970 + day_index;
+    let (day_index, fraction_of_day) = split_utc_day(utc_j2000_s);
     let day = match memo.day {
-        Some(d) if d.day_index == day_index => d,
+        Some(d) if d.day_index == day_index && d.model == model => d,
         _ => {
-            let d = day_terms(day_index);
+            let d = day_terms(day_index, model);
             memo.day = Some(d);
             d
         }
     };
+    let x = 2.0 * fraction_of_day - 1.0;
+    let declination = math::clenshaw(&day.sun_fit[0], x);
+    let hour_angle_less_day = math::clenshaw(&day.sun_fit[1], x);
+    SolarAngles {
+        declination,
+        greenwich_hour_angle: wrap_pi(hour_angle_less_day + TAU * fraction_of_day),
+        day_of_year: day.day_of_year,
+        semiannual_factors: day.semiannual_factors,
+    }
+}
+
+/// The solar routine itself at UTC `utc_j2000_s`, evaluated directly (what [`solar_angles`]
+/// interpolates).
+pub fn solar_angles_direct(utc_j2000_s: f64, model: SolarPositionModel) -> SolarAngles {
+    let (day_index, fraction_of_day) = split_utc_day(utc_j2000_s);
+    let day = date_terms(day_index, model);
+    let (declination, greenwich_hour_angle) = direct_angles(&day, fraction_of_day);
+    SolarAngles {
+        declination,
+        greenwich_hour_angle,
+        day_of_year: day.day_of_year,
+        semiannual_factors: day.semiannual_factors,
+    }
+}
+
+/// Whole UTC days since 1970-01-01 and the fraction of the day, the fraction exact from the
+/// seconds count rather than from a Julian date.
+fn split_utc_day(utc_j2000_s: f64) -> (f64, f64) {
+    let secs_since_1970 = utc_j2000_s + (JD_J2000 - JD_1970) * SECONDS_PER_DAY;
+    let day_index = floor_f64(secs_since_1970 / SECONDS_PER_DAY);
+    let fraction_of_day = (secs_since_1970 - day_index * SECONDS_PER_DAY) / SECONDS_PER_DAY;
+    (day_index, fraction_of_day)
+}
+
+/// The routine's declination and Greenwich hour angle at `fraction_of_day` of `day`'s date.
+fn direct_angles(day: &DayTerms, fraction_of_day: f64) -> (f64, f64) {
     let deg = PI / 180.0;
-    let (declination, greenwich_hour_angle) = match model {
+    match day.model {
         SolarPositionModel::Reference => {
             let fmjd = day.days_since_1956 + fraction_of_day;
             let lambda = 0.017_202_8 * fmjd + 0.0335 * (0.017_202 * (fmjd - 3.0)).sin() - 1.407;
@@ -492,7 +546,7 @@ pub fn solar_angles_memo(
             )
         }
         SolarPositionModel::MetV2 => {
-            let n = jd_midnight + fraction_of_day - JD_J2000;
+            let n = JD_1970 + day.day_index + fraction_of_day - JD_J2000;
             let l = rem_euclid_exact(280.460 + 0.985_647_4 * n, 360.0);
             let g = rem_euclid_exact(357.528 + 0.985_600_3 * n, 360.0) * deg;
             let lambda = (l + 1.915 * g.sin() + 0.020 * (2.0 * g).sin()) * deg;
@@ -503,17 +557,28 @@ pub fn solar_angles_memo(
             let minutes = fraction_of_day * 1440.0;
             (declination, wrap_pi((minutes / 4.0 - 180.0) * deg + e))
         }
-    };
-    SolarAngles {
-        declination,
-        greenwich_hour_angle,
-        day_of_year: day.day_of_year,
-        semiannual_factors: day.semiannual_factors,
     }
 }
 
-/// The terms of one UTC date (`day_index` whole days since 1970-01-01).
-fn day_terms(day_index: f64) -> DayTerms {
+/// [`date_terms`] with the day's fit of the routine's angles.
+fn day_terms(day_index: f64, model: SolarPositionModel) -> DayTerms {
+    let mut day = date_terms(day_index, model);
+    let mut first_hour_angle = None;
+    day.sun_fit = math::chebyshev_interpolate(|x| {
+        let f = 0.5 * (x + 1.0);
+        let (declination, hour_angle) = direct_angles(&day, f);
+        // Less the day's turn and unwrapped onto the first sample's branch: a smooth function
+        // (the equation of time plus π) for the series.
+        let y = hour_angle - TAU * f;
+        let y0 = *first_hour_angle.get_or_insert(y);
+        [declination, y0 + wrap_pi(y - y0)]
+    });
+    day
+}
+
+/// The terms of one UTC date (`day_index` whole days since 1970-01-01) for `model`'s routine,
+/// without the fit.
+fn date_terms(day_index: f64, model: SolarPositionModel) -> DayTerms {
     let day_index_i = day_index as i64;
     let jd_midnight = JD_1970 + day_index;
     let day_of_year = (day_index_i - year_start_days(day_index_i)) as f64 + 1.0; // 1 on 1 January
@@ -539,6 +604,8 @@ fn day_terms(day_index: f64) -> DayTerms {
             + 0.000_387_08 * t_centuries * t_centuries,
         day_of_year,
         semiannual_factors,
+        model,
+        sun_fit: [[0.0; SUN_FIT_POINTS]; 2],
     }
 }
 
@@ -1476,6 +1543,74 @@ mod tests {
             (sa.exospheric_temperature - sk.exospheric_temperature - (dtg_ap - dtg_kp)).abs()
                 < 1e-9
         );
+    }
+
+    /// One unit of the solar routine's own rounding at `t`, rad: the ulps of its large
+    /// arguments (the Sun's longitude before reduction, ≈ 300–900 rad, and the sidereal angle,
+    /// ≈ 4e4°, in the Reference routine; the Julian date, ≈ 2.4e6 d, and the mean longitude and
+    /// anomaly, ≈ 1e4°, in MetV2's), which the direct evaluation carries into both angles.
+    fn routine_rounding(t: f64, model: SolarPositionModel) -> f64 {
+        let ulp = |x: f64| f64::from_bits(x.abs().to_bits() + 1) - x.abs();
+        let (day_index, f) = split_utc_day(t);
+        let day = date_terms(day_index, model);
+        match model {
+            SolarPositionModel::Reference => {
+                let fmjd = day.days_since_1956 + f;
+                ulp(0.017_202_8 * fmjd) + ulp(day.gmst_0h_deg + 360.0) * (PI / 180.0)
+            }
+            SolarPositionModel::MetV2 => {
+                // The Julian date's ulp (≈ 4.7e-10 d) moves the Sun by 8e-12 rad.
+                let jd = JD_1970 + day_index + f;
+                let n = jd - JD_J2000;
+                (ulp(jd) * 0.985_647_4
+                    + ulp(280.460 + 0.985_647_4 * n)
+                    + ulp(357.528 + 0.985_600_3 * n))
+                    * (PI / 180.0)
+            }
+        }
+    }
+
+    #[test]
+    fn daily_fit_reproduces_the_solar_routine() {
+        // 200 000 random instants of 1950–2100 plus the ulps around midnights, both routines:
+        // the fitted angles against the routine evaluated directly, in units of the routine's
+        // own rounding (its large arguments' ulps, up to 1.3e-13 rad), which the smooth series
+        // does not follow. Measured maxima: declination 0.46 units, 1.2e-13 rad (Reference) and
+        // 0.44, 3.5e-12 rad (MetV2); hour angle 1.75, 5.4e-13 rad and 0.14, 1.1e-12 rad. Bound:
+        // interpolation at degree 8 amplifies the samples' noise by its Lebesgue constant,
+        // ≈ 2.2, plus the direct value's own unit: 4 units (a truncation error of the series
+        // would show as many more).
+        let span = 150.0 * 365.25 * SECONDS_PER_DAY;
+        let t0 = -50.0 * 365.25 * SECONDS_PER_DAY;
+        let mut rng = math::TestRng::new(0x5eed_501a);
+        let mut times: Vec<f64> = (0..200_000).map(|_| t0 + span * rng.uniform()).collect();
+        for k in 0..2_000 {
+            let midnight = (floor_f64((t0 + span * rng.uniform()) / SECONDS_PER_DAY) - 0.5)
+                * SECONDS_PER_DAY
+                + (k % 3) as f64 * 1e-6;
+            times.extend([midnight - 1e-6, midnight, midnight + 1e-6]);
+        }
+        for model in [SolarPositionModel::Reference, SolarPositionModel::MetV2] {
+            let (mut dec, mut gha, mut dec_abs, mut gha_abs) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+            for &t in &times {
+                let (a, b) = (solar_angles(t, model), solar_angles_direct(t, model));
+                assert_eq!(
+                    (a.day_of_year, a.semiannual_factors),
+                    (b.day_of_year, b.semiannual_factors)
+                );
+                let unit = routine_rounding(t, model);
+                let (dd, dh) = (
+                    (a.declination - b.declination).abs(),
+                    wrap_pi(a.greenwich_hour_angle - b.greenwich_hour_angle).abs(),
+                );
+                (dec_abs, gha_abs) = (dec_abs.max(dd), gha_abs.max(dh));
+                dec = dec.max(dd / unit);
+                gha = gha.max(dh / unit);
+            }
+            println!("{model:?}: declination {dec:.3} units ({dec_abs:e} rad), hour angle {gha:.3} units ({gha_abs:e} rad)");
+            assert!(dec <= 4.0, "{model:?}: declination off by {dec} units");
+            assert!(gha <= 4.0, "{model:?}: hour angle off by {gha} units");
+        }
     }
 
     #[test]

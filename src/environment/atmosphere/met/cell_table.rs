@@ -47,37 +47,13 @@ pub(super) fn quadrature(t_inf: f64) -> [f64; 8] {
 fn table() -> &'static Table {
     static TABLE: OnceLock<Table> = OnceLock::new();
     TABLE.get_or_init(|| {
-        let n = DEGREE + 1;
-        // Chebyshev points of the first kind: θ_j = π (j + ½) / n, x_j = cos θ_j.
-        let theta: Vec<f64> = (0..n)
-            .map(|j| std::f64::consts::PI * (j as f64 + 0.5) / n as f64)
-            .collect();
         let pieces = (0..PIECES)
             .map(|p| {
                 let centre = T_LO + (p as f64 + 0.5) * PIECE_K;
-                let f: Vec<[f64; 8]> = theta
-                    .iter()
-                    .map(|t| quadrature(centre + 0.5 * PIECE_K * t.cos()))
-                    .collect();
-                // c_k = (2 / n) Σ_j f(x_j) cos(k θ_j), c_0 halved; summed with a compensation
-                // term so the coefficients carry the samples' precision.
-                let coefficient = |cell: usize, k: usize| {
-                    let (mut s, mut comp) = (0.0f64, 0.0f64);
-                    for (fj, tj) in f.iter().zip(&theta) {
-                        let term = fj[cell] * (k as f64 * tj).cos();
-                        let t = s + term;
-                        comp += if s.abs() >= term.abs() {
-                            (s - t) + term
-                        } else {
-                            (term - t) + s
-                        };
-                        s = t;
-                    }
-                    let scale = if k == 0 { 1.0 } else { 2.0 };
-                    (s + comp) * (scale / n as f64)
-                };
+                let c: [[f64; DEGREE + 1]; 8] =
+                    math::chebyshev_interpolate(|x| quadrature(centre + 0.5 * PIECE_K * x));
                 let piece: Piece = std::array::from_fn(|v| {
-                    std::array::from_fn(|k| std::array::from_fn(|l| coefficient(4 * v + l, k)))
+                    std::array::from_fn(|k| std::array::from_fn(|l| c[4 * v + l][k]))
                 });
                 piece
             })
