@@ -30,7 +30,9 @@
 //!   4, 5, 6, 6, 6, 6, 6, 6 points (the last cell used is truncated at the altitude). A whole
 //!   cell's integral depends on T∞ alone, so it comes from a piecewise Chebyshev series in T∞
 //!   fitted to the quadrature at start-up (`cell_table`: within 2.4e-15 of it, the quadrature's
-//!   own rounding level); only the truncated cell is integrated at each evaluation.
+//!   own rounding level). The truncated cell's integral, a function of T∞ and the altitude, is
+//!   likewise a tensor-product series per patch of (T∞, z) from 160 km up (`truncated_table`:
+//!   within 3.3e-15 of its quadrature); below 160 km it is integrated at each evaluation.
 //! * **Against the reference.** Density agrees with the NESC 6B reference rows to 1.6e-6
 //!   (with the reference's lower-boundary factor, rounded to 2.1926e-5), provided the
 //!   caller does as the reference: the atmosphere (density *and* wind ω ẑ_J2000 × r) evaluated
@@ -47,6 +49,7 @@ use crate::frames::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
 use crate::math::{self, floor_f64, rem_euclid_exact, wrap_pi};
 
 mod cell_table;
+mod truncated_table;
 
 /// Lowest altitude of the model, m.
 pub const MET_MIN_ALTITUDE_M: f64 = 90_000.0;
@@ -1003,6 +1006,21 @@ fn cell_integrals_g_over_t(
 ) -> ([Option<f64>; 8], f64) {
     let cells = cell_nodes();
     let (lo, hi) = (&CELL_EDGES[..8], &CELL_EDGES[1..]);
+    // With the whole cells tabulated, the cell containing `z` from its own table where it has
+    // one: no quadrature left.
+    if let Some(w) = whole {
+        if let Some(i) = (1..8).find(|&i| lo[i] < z && z < hi[i]) {
+            if let Some(f) = truncated_table::truncated_cell(i, profile.t_inf, z) {
+                let out = std::array::from_fn(|k| match k {
+                    0 => None,
+                    k if k < i => Some(w[k]),
+                    k if k == i => Some(f),
+                    _ => None,
+                });
+                return (out, profile.temperature(z));
+            }
+        }
+    }
     let truncated = (1..8)
         .find(|&i| lo[i] < z && z < hi[i])
         .map(|i| CellNodes::new(CELL_ORDER[i], lo[i], z, gravity));
@@ -1406,29 +1424,37 @@ mod tests {
     }
 
     #[test]
-    fn tabulated_whole_cells_leave_the_truncated_cell_to_the_quadrature() {
-        // With the table, the whole cells are its values and the truncated one is still its
-        // own integral bit for bit; without it, everything is the quadrature's. The two differ
-        // by the table's accuracy only, so the diffusion integrals (sums) and the density too.
+    fn tabulated_cells_agree_with_the_quadrature() {
+        // With the tables, the whole cells are the whole-cell table's values and the truncated
+        // one the truncated table's (from 160 km) or still its own quadrature bit for bit
+        // (below); without them, everything is the quadrature's. The two differ by the tables'
+        // accuracy only, so the diffusion integrals (sums) too; the local temperature is the
+        // same value either way.
         for t_inf in [590.0, 731.3, 1000.0, 1466.6, 2000.0, 2999.0] {
             let p = Profile::new(t_inf);
             let w = cell_table::whole_cells(t_inf).expect("in the table");
             for k in 0..=600 {
                 let z = 105.5 + 2394.0 * k as f64 / 600.0;
-                let (with, _) = cell_integrals_g_over_t(&p, z, Some(&w));
-                let (without, _) = cell_integrals_g_over_t(&p, z, None);
+                let (with, t_with) = cell_integrals_g_over_t(&p, z, Some(&w));
+                let (without, t_without) = cell_integrals_g_over_t(&p, z, None);
+                assert_eq!(t_with.to_bits(), t_without.to_bits(), "T∞ {t_inf}, z {z}");
                 for i in 1..8 {
                     let whole = z >= CELL_EDGES[i + 1];
+                    let at = format!("T∞ {t_inf}, z {z}, cell {i}");
                     match (with[i], without[i]) {
                         (Some(a), Some(b)) if whole => {
-                            assert_eq!(a.to_bits(), w[i].to_bits(), "T∞ {t_inf}, z {z}, cell {i}");
-                            assert!(((a - b) / b).abs() <= 1e-14, "T∞ {t_inf}, z {z}, cell {i}");
+                            assert_eq!(a.to_bits(), w[i].to_bits(), "{at}");
+                            assert!(((a - b) / b).abs() <= 1e-14, "{at}");
                         }
-                        (Some(a), Some(b)) => {
-                            assert_eq!(a.to_bits(), b.to_bits(), "T∞ {t_inf}, z {z}, cell {i}")
-                        }
+                        (Some(a), Some(b)) => match truncated_table::truncated_cell(i, t_inf, z) {
+                            Some(f) => {
+                                assert_eq!(a.to_bits(), f.to_bits(), "{at}");
+                                assert!(((a - b) / b).abs() <= 1e-14, "{at}");
+                            }
+                            None => assert_eq!(a.to_bits(), b.to_bits(), "{at}"),
+                        },
                         (None, None) => assert!(CELL_EDGES[i] >= z),
-                        other => panic!("T∞ {t_inf}, z {z}, cell {i}: {other:?}"),
+                        other => panic!("{at}: {other:?}"),
                     }
                 }
                 let (a, b) = (sum_from(&with, 1), sum_from(&without, 1));

@@ -5,7 +5,7 @@
 //! and a division at each of its nodes: at the station's altitudes 27 of the 33 nodes of a step
 //! lie in whole cells. Here each whole cell is one piecewise Chebyshev series in T∞, fitted at
 //! start-up to the quadrature itself, so the model stays the cells' Gauss–Legendre rules and only
-//! the cell containing the altitude is integrated at each evaluation.
+//! the cell containing the altitude is left (to `super::truncated_table`, or integrated).
 //!
 //! Accuracy: interpolation at the Chebyshev points of [`PIECES`] pieces of [`PIECE_K`] K each,
 //! degree [`DEGREE`], reproduces the quadrature to its own rounding level — the tests check ≤
