@@ -10,8 +10,9 @@
 //! regular as z reaches the base.
 //!
 //! Accuracy: the series interpolate the quadrature at the Chebyshev points of each patch; the
-//! tests check ≤ 1e-14 relative against the quadrature at 60 000 points (measured maximum in
-//! the test's comment), the quadrature's own rounding level. The cells below 160 km keep the
+//! tests check ≤ 1e-14 relative against the quadrature at 50 000 random points and the
+//! sub-piece edges (measured maximum 3.3e-15 in every cell), the quadrature's own rounding
+//! level. The cells below 160 km keep the
 //! quadrature: there the profile's d^2.5 term at Z_X = 125 km slows the series' convergence.
 //! Patches are fitted when first used (120 quadratures, ≈ 40 µs each); a run touches a few.
 
