@@ -57,16 +57,8 @@ fn patches() -> &'static [OnceLock<Patch>] {
     })
 }
 
-/// The quadrature's F / (z − base) of cell `cell` at (T∞, z): what the series represent.
-fn mean_integrand(cell: usize, t_inf: f64, z: f64) -> f64 {
-    let lo = CELL_EDGES[cell];
-    let f = CellNodes::new(CELL_ORDER[cell], lo, z, gravity).integrate(&Profile::new(t_inf));
-    f / (z - lo)
-}
-
-/// The quadrature ∫ g/T dz of cell `cell` from its base to `z` (the values the table fits).
-#[cfg(test)]
-pub(super) fn quadrature(cell: usize, t_inf: f64, z: f64) -> f64 {
+/// The quadrature ∫ g/T dz of cell `cell` from its base to `z` (what the table represents).
+fn quadrature(cell: usize, t_inf: f64, z: f64) -> f64 {
     CellNodes::new(CELL_ORDER[cell], CELL_EDGES[cell], z, gravity).integrate(&Profile::new(t_inf))
 }
 
@@ -79,7 +71,8 @@ fn fit(cell: usize, sub: usize, piece: usize) -> Patch {
     let c: [[f64; DEGREE + 1]; Z_POINTS] = math::chebyshev_interpolate(|x_t| {
         let t_inf = t_centre + 0.5 * PIECE_K * x_t;
         let cz: [[f64; Z_POINTS]; 1] = math::chebyshev_interpolate(|x_z| {
-            [mean_integrand(cell, t_inf, z_centre + 0.5 * width * x_z)]
+            let z = z_centre + 0.5 * width * x_z;
+            [quadrature(cell, t_inf, z) / (z - CELL_EDGES[cell])]
         });
         cz[0]
     });
