@@ -36,6 +36,40 @@ pub struct Geodetic {
     pub alt_m: f64,
 }
 
+/// Geodetic coordinates as the sines and cosines of latitude and longitude, for models that
+/// need only those (MET): no arctangents, which sit at the head of MET's dependency chain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GeodeticTrig {
+    /// sin and cos of the geodetic latitude (cos ≥ 0).
+    pub sin_lat: f64,
+    pub cos_lat: f64,
+    /// sin and cos of the east longitude (0 and 1 on the polar axis).
+    pub sin_lon: f64,
+    pub cos_lon: f64,
+    /// Height above the ellipsoid along its normal (m).
+    pub alt_m: f64,
+}
+
+impl GeodeticTrig {
+    /// Of angles (the same point to within the rounding of their sines and cosines).
+    pub fn from_angles(g: &Geodetic) -> Self {
+        let (sin_lat, cos_lat) = g.lat_rad.sin_cos();
+        let (sin_lon, cos_lon) = g.lon_rad.sin_cos();
+        Self {
+            sin_lat,
+            cos_lat,
+            sin_lon,
+            cos_lon,
+            alt_m: g.alt_m,
+        }
+    }
+
+    /// The geodetic latitude, rad.
+    pub fn lat_rad(&self) -> f64 {
+        self.sin_lat.atan2(self.cos_lat)
+    }
+}
+
 impl Ellipsoid {
     /// Polar radius b = a (1 − f) (m).
     pub fn b_m(&self) -> f64 {
@@ -61,13 +95,44 @@ impl Ellipsoid {
     }
 
     /// Geodetic coordinates of an Earth-fixed position (m).
+    #[inline]
+    pub fn from_fixed(&self, r: &Vec3) -> Geodetic {
+        let n = self.normal(r);
+        Geodetic {
+            lat_rad: n.num.atan2(n.den),
+            lon_rad: r.y.atan2(r.x),
+            alt_m: n.alt_m,
+        }
+    }
+
+    /// [`Self::from_fixed`] as sines and cosines: the latitude's from the normal's direction,
+    /// the longitude's from the position's (x, y) / √(x² + y²).
+    #[inline]
+    pub fn trig_from_fixed(&self, r: &Vec3) -> GeodeticTrig {
+        let n = self.normal(r);
+        let (sin_lon, cos_lon) = if n.p > 0.0 {
+            let inv_p = 1.0 / n.p;
+            (r.y * inv_p, r.x * inv_p)
+        } else {
+            (0.0, 1.0)
+        };
+        GeodeticTrig {
+            sin_lat: n.sin_lat,
+            cos_lat: n.cos_lat,
+            sin_lon,
+            cos_lon,
+            alt_m: n.alt_m,
+        }
+    }
+
+    /// The ellipsoid's normal through an Earth-fixed position (m), and the height along it.
     ///
     /// Norms are plain `sqrt(x² + y²)`, not `hypot`: the squares of any position this is used
     /// for (|r| < 1e150 m) cannot overflow, and `hypot`'s overflow guard costs more than the
     /// rest of an iteration. Inlined: for a constant ellipsoid (WGS-84) b, e² and e′² fold
     /// into constants.
     #[inline]
-    pub fn from_fixed(&self, r: &Vec3) -> Geodetic {
+    fn normal(&self, r: &Vec3) -> Normal {
         let (a, b, e2) = (self.a_m, self.b_m(), self.e2());
         let ep2 = e2 / (1.0 - e2); // second eccentricity squared
         let norm = |u: f64, v: f64| (u * u + v * v).sqrt();
@@ -92,17 +157,36 @@ impl Ellipsoid {
         let hl = norm(num, den);
         let (sl, cl) = (num / hl, den / hl);
         let alt = p * cl + z * sl - a * (1.0 - e2 * sl * sl).sqrt();
-        Geodetic {
-            lat_rad: num.atan2(den),
-            lon_rad: r.y.atan2(r.x),
+        Normal {
+            num,
+            den,
+            sin_lat: sl,
+            cos_lat: cl,
+            p,
             alt_m: alt,
         }
     }
 }
 
+/// What [`Ellipsoid::normal`] finds: the normal's direction unnormalised and as sine and cosine
+/// of the latitude, the distance from the polar axis, and the height.
+struct Normal {
+    num: f64,
+    den: f64,
+    sin_lat: f64,
+    cos_lat: f64,
+    p: f64,
+    alt_m: f64,
+}
+
 /// WGS-84 geodetic coordinates of an Earth-fixed position (m).
 pub fn fixed_to_geodetic(r_fixed: &Vec3) -> Geodetic {
     WGS84.from_fixed(r_fixed)
+}
+
+/// WGS-84 geodetic coordinates of an Earth-fixed position (m) as sines and cosines.
+pub fn fixed_to_geodetic_trig(r_fixed: &Vec3) -> GeodeticTrig {
+    WGS84.trig_from_fixed(r_fixed)
 }
 
 /// Earth-fixed position (m) of WGS-84 geodetic coordinates.
@@ -185,6 +269,50 @@ mod tests {
         eprintln!("geodetic round trip: max position {worst_pos:.3e} m, max lat/lon/alt {worst_geo:.3e} m");
         assert!(worst_pos < 1e-6, "{worst_pos:e}");
         assert!(worst_geo < 1e-6, "{worst_geo:e}");
+    }
+
+    /// The sines and cosines are those of the angles (to their rounding), the height is the
+    /// same number, and the latitude recovered from them is the angle's: over every latitude
+    /// (poles and equator exactly), longitudes all round and heights from −1 km to 40 000 km,
+    /// and on the polar axis.
+    #[test]
+    fn trig_form_is_the_angles_sines_and_cosines() {
+        let mut worst: f64 = 0.0;
+        for i in 0..=360 {
+            let lat = -FRAC_PI_2 + i as f64 * (std::f64::consts::PI / 360.0);
+            for (k, alt) in [-1e3, 0.0, 400e3, 5_000e3, 40_000e3]
+                .into_iter()
+                .enumerate()
+            {
+                let lon = -3.1 + 1.37 * (i * 5 + k) as f64 % 6.2;
+                let r = geodetic_to_fixed(&Geodetic {
+                    lat_rad: lat,
+                    lon_rad: lon,
+                    alt_m: alt,
+                });
+                let (g, t) = (fixed_to_geodetic(&r), fixed_to_geodetic_trig(&r));
+                assert_eq!(g.alt_m.to_bits(), t.alt_m.to_bits(), "{r:?}");
+                let (sl, cl) = g.lat_rad.sin_cos();
+                let (so, co) = g.lon_rad.sin_cos();
+                for d in [
+                    t.sin_lat - sl,
+                    t.cos_lat - cl,
+                    t.sin_lon - so,
+                    t.cos_lon - co,
+                ] {
+                    worst = worst.max(d.abs());
+                }
+                assert!(
+                    (t.lat_rad() - g.lat_rad).abs() <= 2.0 * f64::EPSILON,
+                    "{r:?}"
+                );
+            }
+        }
+        eprintln!("geodetic sines and cosines: worst {worst:.2e}");
+        assert!(worst <= 2.0 * f64::EPSILON, "{worst:e}");
+        let pole = fixed_to_geodetic_trig(&Vec3::new(0.0, 0.0, -7e6));
+        assert_eq!((pole.sin_lat, pole.cos_lat), (-1.0, 0.0));
+        assert_eq!((pole.sin_lon, pole.cos_lon), (0.0, 1.0));
     }
 
     /// The single update against Bowring's iteration run to its fixed point (an independent

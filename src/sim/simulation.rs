@@ -16,7 +16,7 @@ use crate::environment::third_body::{
 };
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
-use crate::frames::geodetic::{fixed_to_geodetic, Geodetic};
+use crate::frames::geodetic::{fixed_to_geodetic, fixed_to_geodetic_trig, Geodetic, GeodeticTrig};
 use crate::frames::moon_orientation::MoonOrientation;
 use crate::frames::time::TimeModel;
 use crate::math::{Mat3, Quat, Vec3};
@@ -1253,18 +1253,19 @@ fn air_state(
     met_day: &mut MetDayMemo,
 ) -> Result<AirState, AirError> {
     // The constant density ignores the place: no geodetic point for it (0, 0, 0 is passed).
+    // MET takes the point as sines and cosines: no arctangent precedes it.
     let g = if atm.depends_on_position() {
-        fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000))
+        fixed_to_geodetic_trig(&(t_j2000_to_fixed * r_j2000))
     } else {
-        Geodetic {
+        GeodeticTrig::from_angles(&Geodetic {
             lat_rad: 0.0,
             lon_rad: 0.0,
             alt_m: 0.0,
-        }
+        })
     };
     let wind = reference_wind_j2000(r_j2000);
     let utc = time.utc_j2000_s(t);
-    match atm.evaluate(met_day, utc, g.lat_rad, g.lon_rad, g.alt_m) {
+    match atm.evaluate_trig(met_day, utc, &g) {
         Ok(a) => Ok(AirState {
             density_kg_m3: a.density,
             temperature_k: a.temperature.unwrap_or(0.0),
@@ -1285,7 +1286,7 @@ fn air_range_check(
     if !atm.depends_on_position() {
         return Ok(());
     }
-    let g = fixed_to_geodetic(&(t_j2000_to_fixed * r_j2000));
+    let g = fixed_to_geodetic_trig(&(t_j2000_to_fixed * r_j2000));
     atm.check_altitude(g.alt_m).map_err(|e| air_error(t, e))
 }
 

@@ -44,7 +44,7 @@
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI, TAU};
 
 use super::AtmosphereError;
-use crate::frames::geodetic::Geodetic;
+use crate::frames::geodetic::{Geodetic, GeodeticTrig};
 use crate::frames::time::{CalendarDate, JD_J2000, SECONDS_PER_DAY};
 use crate::math::{self, floor_f64, rem_euclid_exact, wrap_pi};
 
@@ -326,12 +326,13 @@ impl MetModel {
     }
 
     /// [`MetModel::evaluate`] with the date's and the activity's terms taken from `memo` when
-    /// it holds them (and stored there otherwise).
+    /// it holds them (and stored there otherwise), at geodetic coordinates given as sines and
+    /// cosines (what the model uses: no arctangent needs to precede it).
     pub fn evaluate_memo(
         &self,
         memo: &mut MetDayMemo,
         utc_j2000_s: f64,
-        at: &Geodetic,
+        at: &GeodeticTrig,
     ) -> Result<MetState, AtmosphereError> {
         let sun = solar_angles_memo(utc_j2000_s, self.solar_position, memo);
         let activity = match memo.activity {
@@ -342,7 +343,7 @@ impl MetModel {
                 a
             }
         };
-        self.evaluate_with_terms(&sun, activity, at.lat_rad, at.lon_rad, at.alt_m)
+        self.evaluate_with_terms(&sun, activity, at)
     }
 
     /// Evaluate MET with solar angles supplied by the caller.
@@ -353,8 +354,15 @@ impl MetModel {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<MetState, AtmosphereError> {
-        let activity = self.activity_terms();
-        self.evaluate_with_terms(sun, activity, latitude_rad, longitude_rad, altitude_m)
+        if !(latitude_rad.is_finite() && longitude_rad.is_finite()) {
+            return Err(AtmosphereError::NonFiniteInput);
+        }
+        let at = GeodeticTrig::from_angles(&Geodetic {
+            lat_rad: latitude_rad,
+            lon_rad: longitude_rad,
+            alt_m: altitude_m,
+        });
+        self.evaluate_with_terms(sun, self.activity_terms(), &at)
     }
 
     /// The exospheric temperature's terms of the activity inputs (eqs. 19, 21, 22).
@@ -373,21 +381,21 @@ impl MetModel {
         &self,
         sun: &SolarAngles,
         activity: ActivityTerms,
-        latitude_rad: f64,
-        longitude_rad: f64,
-        altitude_m: f64,
+        at: &GeodeticTrig,
     ) -> Result<MetState, AtmosphereError> {
-        check_altitude(altitude_m)?;
-        if !(latitude_rad.is_finite() && longitude_rad.is_finite()) {
+        check_altitude(at.alt_m)?;
+        let lat = (at.sin_lat, at.cos_lat);
+        let lon = (at.sin_lon, at.cos_lon);
+        if ![lat.0, lat.1, lon.0, lon.1].iter().all(|v| v.is_finite()) {
             return Err(AtmosphereError::NonFiniteInput);
         }
-        let hour_angle = wrap_pi(sun.greenwich_hour_angle + longitude_rad);
         let t_inf = exospheric_temperature(
             activity,
             self.f107_avg,
-            latitude_rad,
+            lat,
             sun.declination,
-            hour_angle,
+            sun.greenwich_hour_angle,
+            lon,
             sun.semiannual_factors,
         );
         if !t_inf.is_finite() {
@@ -395,8 +403,8 @@ impl MetModel {
         }
         Ok(jacchia(
             t_inf,
-            altitude_m / 1000.0,
-            latitude_rad,
+            at.alt_m / 1000.0,
+            lat,
             sun.declination,
             sun.day_of_year,
         ))
@@ -612,33 +620,78 @@ fn date_terms(day_index: f64, model: SolarPositionModel) -> DayTerms {
     }
 }
 
-/// Exospheric temperature (eqs. 19–25), K.
+/// Eq. 20's diurnal constants: amplitude R and the phase terms β = −0.6457718 rad,
+/// p = 0.1047198 rad, γ = 0.7504916 rad (β and γ enter through their sines and cosines).
+const DIURNAL_R: f64 = 0.31;
+const DIURNAL_P: f64 = 0.104_719_8;
+/// sin and cos of γ and β, correctly rounded (mpmath; the test checks them against `sin_cos`).
+const DIURNAL_GAMMA_SIN_COS: (f64, f64) = (0.681_998_375_890_775_7, 0.731_353_686_859_062_9);
+const DIURNAL_BETA_SIN_COS: (f64, f64) = (-0.601_815_004_593_434_4, 0.798_635_524_032_211_2);
+
+/// Exospheric temperature (eqs. 19–25), K, at the latitude φ and east longitude λ given as
+/// (sin, cos), for the Sun's declination δ and Greenwich hour angle.
+///
+/// Eq. 20 is written in angles — θ = ½|φ + δ|, η = ½|φ − δ|, the local hour angle
+/// H = H_G + λ, τ = H + β + p sin(H + γ) wrapped to (−π, π] — but needs only
+/// sin^2.5 θ, cos^2.5 η and cos³(τ/2), which are powers of half-angle forms:
+/// sin²θ = (1 − cos(φ + δ))/2, cos²η = (1 + cos(φ − δ))/2 and cos²(τ/2) = (1 + cos τ)/2 (θ, η
+/// and τ/2 lie where sine and cosine are ≥ 0). Those cosines follow from sines and cosines of
+/// φ, δ, λ and H_G by the addition theorems, and sin and cos of p sin(H + γ) (|·| ≤ 0.105) from
+/// their Taylor series; so the geodetic point needs no arctangent, and the chain from the
+/// position to T∞ has two sine-cosines (δ and H_G, which depend on time only) and square roots
+/// in place of two arctangents and four trigonometric calls. Agrees with the angle form to
+/// ~1e-13 K (the test against [`exospheric_temperature_from_angles`]).
 fn exospheric_temperature(
     activity: ActivityTerms,
     f107_avg: f64,
-    latitude: f64,
+    (s_lat, c_lat): (f64, f64),
     declination: f64,
-    hour_angle: f64,
+    greenwich_hour_angle: f64,
+    (s_lon, c_lon): (f64, f64),
     semiannual_factors: [f64; 2],
 ) -> f64 {
     let ActivityTerms { tc, dtg } = activity;
-    // Eq. 20: diurnal variation.
-    const R: f64 = 0.31;
-    const BETA: f64 = -0.645_771_8;
-    const P: f64 = 0.104_719_8;
-    const GAMMA: f64 = 0.750_491_6;
-    let theta = 0.5 * (latitude + declination).abs();
-    let eta = 0.5 * (latitude - declination).abs();
-    let tau = wrap_pi(hour_angle + BETA + P * (hour_angle + GAMMA).sin());
-    let pow25 = |x: f64| x * x * x.sqrt();
-    let s_theta = pow25(theta.sin());
-    let c_eta = pow25(eta.cos());
-    let c_tau = (0.5 * tau).cos().powi(3);
-    let tl = tc * (1.0 + R * (s_theta + c_tau * (c_eta - s_theta)));
+    let (s_dec, c_dec) = declination.sin_cos();
+    let (s_g, c_g) = greenwich_hour_angle.sin_cos();
+    // sin²θ and cos²η; rounding can take a half-angle form a hair below 0.
+    let cc = c_lat * c_dec;
+    let ss = s_lat * s_dec;
+    let sin2_theta = (0.5 * (1.0 - (cc - ss))).max(0.0);
+    let cos2_eta = (0.5 * (1.0 + (cc + ss))).max(0.0);
+    let pow125 = |x: f64| x * x.sqrt().sqrt();
+    let s_theta = pow125(sin2_theta);
+    let c_eta = pow125(cos2_eta);
+    // The local hour angle H, then H + γ and H + β.
+    let (s_h, c_h) = (s_g * c_lon + c_g * s_lon, c_g * c_lon - s_g * s_lon);
+    let (s_gamma, c_gamma) = DIURNAL_GAMMA_SIN_COS;
+    let (s_beta, c_beta) = DIURNAL_BETA_SIN_COS;
+    let x = DIURNAL_P * (s_h * c_gamma + c_h * s_gamma);
+    let (s_hb, c_hb) = (s_h * c_beta + c_h * s_beta, c_h * c_beta - s_h * s_beta);
+    let (s_x, c_x) = small_sin_cos(x);
+    let cos_tau = c_hb * c_x - s_hb * s_x;
+    let cos2_half_tau = (0.5 * (1.0 + cos_tau)).max(0.0);
+    let c_tau = cos2_half_tau * cos2_half_tau.sqrt();
+    let tl = tc * (1.0 + DIURNAL_R * (s_theta + c_tau * (c_eta - s_theta)));
     // Eqs. 23–25: semiannual variation (its date factor from the solar angles).
     let [f0, f1] = semiannual_factors;
     let dts = 2.41 + f107_avg * f0 * f1;
     tl + dtg + dts
+}
+
+/// sin x and cos x for |x| ≤ [`DIURNAL_P`] from their Taylor series (to x⁹ and x¹⁰: the first
+/// omitted terms are below 5e-18 relative there).
+#[inline]
+fn small_sin_cos(x: f64) -> (f64, f64) {
+    let x2 = x * x;
+    let s = x
+        * (1.0
+            + x2 * (-1.0 / 6.0
+                + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0 + x2 * (1.0 / 362_880.0)))));
+    let c = 1.0
+        + x2 * (-0.5
+            + x2 * (1.0 / 24.0
+                + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (-1.0 / 3_628_800.0)))));
+    (s, c)
 }
 
 /// Temperature profile for one exospheric temperature (eqs. 11–18).
@@ -1054,7 +1107,13 @@ fn sum_from(cells: &[Option<f64>; 8], first: usize) -> f64 {
 
 /// Densities, temperature and composition at altitude `z` km for exospheric temperature
 /// `t_inf`, then the seasonal-latitudinal variations.
-fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64) -> MetState {
+fn jacchia(
+    t_inf: f64,
+    z: f64,
+    (s_lat, c_lat): (f64, f64),
+    declination: f64,
+    day_of_year: f64,
+) -> MetState {
     let profile = Profile::new(t_inf);
 
     // Barometric equation (eq. 1) from 90 km to min(z, 105 km).
@@ -1130,12 +1189,11 @@ fn jacchia(t_inf: f64, z: f64, latitude: f64, declination: f64, day_of_year: f64
         let dz = z - 90.0;
         let s = 0.014 * dz * (-0.0013 * dz * dz).exp();
         let p = (TAU * year_frac + TAU * 100.0 / TROPICAL_YEAR_D).sin();
-        let sl = latitude.sin();
-        density *= 10f64.powf(s * p * sl * sl * latitude.signum());
+        density *= 10f64.powf(s * p * s_lat * s_lat * s_lat.signum());
     } else if z > 440.0 {
         // Helium, eq. 29, faired (eqs. 30, 31, on the logarithms) between 440 and 500 km.
         let a = 0.65 * (declination / OBLIQUITY_HE).abs();
-        let b = 0.5 * latitude * declination.signum();
+        let b = 0.5 * s_lat.atan2(c_lat) * declination.signum();
         let d_log_he = a * ((FRAC_PI_4 - b).sin().powi(3) - FRAC_PI_4.sin().powi(3));
         let he_before = n[I_HE];
         let rho_before = density;
@@ -1691,9 +1749,101 @@ mod tests {
                 lon_rad: k as f64 * 0.03,
                 alt_m: 120e3 + 400.0 * k as f64,
             };
-            let kept = met.evaluate_memo(&mut memo, t, &at).unwrap();
+            let kept = met
+                .evaluate_memo(&mut memo, t, &GeodeticTrig::from_angles(&at))
+                .unwrap();
             assert_eq!(kept, met.evaluate_geodetic(t, &at).unwrap(), "k = {k}");
         }
+    }
+
+    /// Eq. 20 as the report writes it, in angles: the reference for the half-angle form.
+    fn exospheric_temperature_from_angles(
+        activity: ActivityTerms,
+        f107_avg: f64,
+        latitude: f64,
+        declination: f64,
+        hour_angle: f64,
+        semiannual_factors: [f64; 2],
+    ) -> f64 {
+        const BETA: f64 = -0.645_771_8;
+        const GAMMA: f64 = 0.750_491_6;
+        let theta = 0.5 * (latitude + declination).abs();
+        let eta = 0.5 * (latitude - declination).abs();
+        let tau = wrap_pi(hour_angle + BETA + DIURNAL_P * (hour_angle + GAMMA).sin());
+        let pow25 = |x: f64| x * x * x.sqrt();
+        let s_theta = pow25(theta.sin());
+        let c_eta = pow25(eta.cos());
+        let c_tau = (0.5 * tau).cos().powi(3);
+        let tl = activity.tc * (1.0 + DIURNAL_R * (s_theta + c_tau * (c_eta - s_theta)));
+        let [f0, f1] = semiannual_factors;
+        tl + activity.dtg + 2.41 + f107_avg * f0 * f1
+    }
+
+    /// The half-angle form of eq. 20 against the angle form over latitudes pole to pole
+    /// (both poles and the equator exactly), the declination's range, hour angles and
+    /// longitudes all round, including the points where θ, η or τ/2 reach the ends of
+    /// their ranges: the two agree to the angle form's own rounding (T∞ ≈ 1 000 K, whose
+    /// last place is 1.1e-13 K).
+    #[test]
+    fn half_angle_exospheric_temperature_is_the_report_formula() {
+        assert_eq!(
+            DIURNAL_GAMMA_SIN_COS,
+            0.750_491_6_f64.sin_cos(),
+            "γ's sine and cosine"
+        );
+        assert_eq!(
+            DIURNAL_BETA_SIN_COS,
+            (-0.645_771_8_f64).sin_cos(),
+            "β's sine and cosine"
+        );
+        for k in 0..=2000 {
+            let x = DIURNAL_P * (k as f64 / 1000.0 - 1.0);
+            let (s, c) = small_sin_cos(x);
+            let (s_ref, c_ref) = x.sin_cos();
+            assert!((s - s_ref).abs() <= 1.5 * f64::EPSILON * x.abs(), "sin {x}");
+            assert!((c - c_ref).abs() <= f64::EPSILON, "cos {x}");
+        }
+        let activity = MetModel::new(250.0, 200.0, 40.0).activity_terms();
+        let semiannual = [0.3, -0.8];
+        let mut rng = math::TestRng::new(0x7e_c0de);
+        let mut worst: f64 = 0.0;
+        let declinations = [0.0, 0.409, -0.409, 0.2];
+        for i in 0..40_000 {
+            let (lat, dec, gha, lon) = match i {
+                // Ends of the ranges: θ = 0 (φ = −δ), η = 0 (φ = δ), the poles, τ near ±π.
+                0..=3 => (-declinations[i], declinations[i], 0.3, 0.0),
+                4..=7 => (declinations[i - 4], declinations[i - 4], 0.3, 0.0),
+                8 => (FRAC_PI_2, 0.409, 1.0, 2.0),
+                9 => (-FRAC_PI_2, -0.409, -1.0, -2.0),
+                10 => (0.0, 0.0, PI - 0.645_771_8 + 0.1, 0.0),
+                _ => (
+                    FRAC_PI_2 * (2.0 * rng.uniform() - 1.0),
+                    0.41 * (2.0 * rng.uniform() - 1.0),
+                    PI * (2.0 * rng.uniform() - 1.0),
+                    PI * (2.0 * rng.uniform() - 1.0),
+                ),
+            };
+            let half_angle = exospheric_temperature(
+                activity,
+                200.0,
+                lat.sin_cos(),
+                dec,
+                gha,
+                lon.sin_cos(),
+                semiannual,
+            );
+            let angles = exospheric_temperature_from_angles(
+                activity,
+                200.0,
+                lat,
+                dec,
+                wrap_pi(gha + lon),
+                semiannual,
+            );
+            worst = worst.max((half_angle - angles).abs());
+        }
+        println!("half-angle vs angle form of T∞: worst {worst:.2e} K");
+        assert!(worst < 1e-12, "{worst}");
     }
 
     #[test]

@@ -14,6 +14,7 @@ pub use met::{
     MET_KP_RANGE, MET_MAX_ALTITUDE_M, MET_MIN_ALTITUDE_M,
 };
 
+use crate::frames::geodetic::{Geodetic, GeodeticTrig};
 use thiserror::Error;
 
 /// Why an atmosphere could not be evaluated.
@@ -104,15 +105,26 @@ impl Atmosphere {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<AtmosphereSample, AtmosphereError> {
+        let at = GeodeticTrig::from_angles(&Geodetic {
+            lat_rad: latitude_rad,
+            lon_rad: longitude_rad,
+            alt_m: altitude_m,
+        });
+        self.evaluate_trig(memo, utc_j2000_s, &at)
+    }
+
+    /// [`Atmosphere::evaluate`] at geodetic coordinates given as sines and cosines (which is
+    /// what MET uses; [`crate::frames::geodetic::fixed_to_geodetic_trig`] gives them without
+    /// arctangents).
+    pub fn evaluate_trig(
+        &self,
+        memo: &mut MetDayMemo,
+        utc_j2000_s: f64,
+        at: &GeodeticTrig,
+    ) -> Result<AtmosphereSample, AtmosphereError> {
         match *self {
             Atmosphere::Met { f107, f107_avg, ap } => {
-                let met = MetModel::new(f107, f107_avg, ap);
-                let at = crate::frames::geodetic::Geodetic {
-                    lat_rad: latitude_rad,
-                    lon_rad: longitude_rad,
-                    alt_m: altitude_m,
-                };
-                let s = met.evaluate_memo(memo, utc_j2000_s, &at)?;
+                let s = MetModel::new(f107, f107_avg, ap).evaluate_memo(memo, utc_j2000_s, at)?;
                 Ok(AtmosphereSample {
                     density: s.density,
                     temperature: Some(s.temperature),
