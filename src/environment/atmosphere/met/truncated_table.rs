@@ -98,12 +98,35 @@ pub(super) fn truncated_cell(cell: usize, t_inf: f64, z: f64) -> Option<f64> {
     let w = (z - lo) / ((CELL_EDGES[cell + 1] - lo) / subs as f64);
     let sub = (w as usize).min(subs - 1);
     let x_z = 2.0 * (w - sub as f64) - 1.0;
+    // The z-series' polynomials depend on the altitude alone, so they are ready before T∞ is
+    // (a Clenshaw sum in z would start only when the T∞ series have given its coefficients).
+    let t_z = z_basis(x_z);
     let patch =
         patches()[(FIRST_ROW[cell] + sub) * PIECES + piece].get_or_init(|| fit(cell, sub, piece));
     let rows: [&[[f64; 4]]; Z_VECTORS] = std::array::from_fn(|v| &patch[v][..]);
     let b = math::clenshaw_lanes_best(rows, [x_t; Z_VECTORS]);
-    let cz: [f64; Z_POINTS] = std::array::from_fn(|j| b[j / 4][j % 4]);
-    Some((z - lo) * math::clenshaw(&cz, x_z))
+    Some((z - lo) * z_sum(&b, &t_z))
+}
+
+/// T_0(x) … T_{Z_DEGREE}(x) by the three-term recurrence, in the coefficients' lane layout.
+#[inline]
+fn z_basis(x: f64) -> [[f64; 4]; Z_VECTORS] {
+    let two_x = 2.0 * x;
+    let mut t = [0.0; Z_POINTS];
+    (t[0], t[1]) = (1.0, x);
+    for k in 2..Z_POINTS {
+        t[k] = two_x * t[k - 1] - t[k - 2];
+    }
+    std::array::from_fn(|v| std::array::from_fn(|l| t[4 * v + l]))
+}
+
+/// Σ_j c_j T_j(x_z) with the coefficients `c` (from the T∞ series) and the polynomials `t`:
+/// per lane, then the lanes pairwise (the degree-0 term in lane 0, summed with the smaller
+/// terms of degrees 4 and 8 first).
+#[inline]
+fn z_sum(c: &[[f64; 4]; Z_VECTORS], t: &[[f64; 4]; Z_VECTORS]) -> f64 {
+    let lane = |l: usize| c[0][l] * t[0][l] + (c[1][l] * t[1][l] + c[2][l] * t[2][l]);
+    (lane(0) + lane(1)) + (lane(2) + lane(3))
 }
 
 #[cfg(test)]
@@ -182,8 +205,7 @@ mod tests {
                 .unwrap();
             let rows: [&[[f64; 4]]; Z_VECTORS] = std::array::from_fn(|v| &patch[v][..]);
             let b = math::clenshaw_lanes(rows, [x_t; Z_VECTORS]);
-            let cz: [f64; Z_POINTS] = std::array::from_fn(|j| b[j / 4][j % 4]);
-            let portable = (z - 300.0) * math::clenshaw(&cz, x_z);
+            let portable = (z - 300.0) * z_sum(&b, &z_basis(x_z));
             assert_eq!(got.to_bits(), portable.to_bits(), "T∞ {t_inf}, z {z}");
         }
     }
