@@ -157,11 +157,29 @@ impl Quat {
         }
     }
 
-    /// Transformation matrix `T(q) = (s² − |v|²) I + 2 v vᵀ − 2 s [v×]`.
+    /// Transformation matrix `T(q) = (s² − |v|²) I + 2 v vᵀ − 2 s [v×]`, element by element:
+    /// the sum of the three matrices rounds each element exactly so (their zero entries add
+    /// nothing), without the 27 multiplications and 18 additions of the zeros.
+    #[inline]
     pub fn to_transform(&self) -> Mat3 {
         let v = &self.v;
-        Mat3::identity() * (self.s * self.s - v.norm_squared()) + 2.0 * v * v.transpose()
-            - 2.0 * self.s * skew(v)
+        let c = self.s * self.s - v.norm_squared();
+        let w = 2.0 * v;
+        let s2 = 2.0 * self.s;
+        // (2 v_i) v_j − 2 s [v×]_ij, with [v×] as `skew` has it.
+        let (k01, k02, k12) = (s2 * -v.z, s2 * v.y, s2 * -v.x);
+        let (k10, k20, k21) = (s2 * v.z, s2 * -v.y, s2 * v.x);
+        Mat3::new(
+            c + w.x * v.x,
+            w.x * v.y - k01,
+            w.x * v.z - k02,
+            w.y * v.x - k10,
+            c + w.y * v.y,
+            w.y * v.z - k12,
+            w.z * v.x - k20,
+            w.z * v.y - k21,
+            c + w.z * v.z,
+        )
     }
 
     /// The unit quaternion whose [`Quat::to_transform`] is the orthonormal matrix `t`, with a
@@ -471,6 +489,38 @@ impl TestRng {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The element-by-element transform is the matrix sum of its definition, bit for bit
+    /// (zero parts, negative s² − |v|² and the identity included).
+    #[test]
+    fn transform_elements_are_the_matrix_sum() {
+        let sum = |q: &Quat| {
+            let v = &q.v;
+            Mat3::identity() * (q.s * q.s - v.norm_squared()) + 2.0 * v * v.transpose()
+                - 2.0 * q.s * skew(v)
+        };
+        let mut rng = TestRng::new(0x51de_7a11);
+        let mut quats = vec![
+            Quat::IDENTITY,
+            Quat::new(0.0, 1.0, 0.0, 0.0),
+            Quat::new(-0.5, 0.5, -0.5, 0.5),
+            Quat::new(0.0, 0.0, -0.0, 1.0),
+        ];
+        for _ in 0..20_000 {
+            let c: [f64; 4] = std::array::from_fn(|_| 2.0 * rng.uniform() - 1.0);
+            let n = c.iter().map(|x| x * x).sum::<f64>().sqrt();
+            quats.push(Quat::new(c[0] / n, c[1] / n, c[2] / n, c[3] / n));
+        }
+        for q in &quats {
+            let (a, b) = (q.to_transform(), sum(q));
+            assert!(
+                a.iter()
+                    .zip(b.iter())
+                    .all(|(x, y)| x.to_bits() == y.to_bits()),
+                "{q:?}"
+            );
+        }
+    }
 
     #[test]
     fn fast_floor_and_remainder_are_bit_identical_to_std() {

@@ -1446,7 +1446,13 @@ impl Models {
             }
             _ => ctx.force_j2000_n,
         };
-        let mut nongrav = force_j2000 / self.mp.mass_kg;
+        // Zero force (the orbital cases without applied loads): ±0/m is the same ±0, without
+        // three divisions per derivative call.
+        let mut nongrav = if force_j2000 == Vec3::zeros() {
+            force_j2000
+        } else {
+            force_j2000 / self.mp.mass_kg
+        };
         let air = match (&self.atmosphere, self.continuous, earth) {
             (Some(atm), true, Some(e)) => Some(
                 air_state(
