@@ -17,7 +17,7 @@ use sixdof::environment::gravity::{GravityField, SphericalHarmonicGravity, REFER
 use sixdof::environment::gravity_torque::{spherical_earth_torque, tensor_torque};
 use sixdof::environment::third_body::{third_body_accel, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2};
 use sixdof::frames::earth_orientation::{EarthOrientation, PnCache, RnpMode};
-use sixdof::frames::geodetic::fixed_to_geodetic;
+use sixdof::frames::geodetic::{fixed_to_geodetic, fixed_to_geodetic_trig};
 use sixdof::frames::time::TimeModel;
 use sixdof::math::{Mat3, Quat, Vec3};
 use sixdof::sim::dynamics::{
@@ -209,6 +209,9 @@ fn atmosphere(c: &mut Criterion, f: &Fixture) {
     g.bench_function("geodetic conversion (WGS-84)", |b| {
         b.iter(|| fixed_to_geodetic(black_box(&rf)))
     });
+    g.bench_function("geodetic conversion as sines and cosines (MET's)", |b| {
+        b.iter(|| fixed_to_geodetic_trig(black_box(&rf)))
+    });
     g.bench_function("MET solar angles (time only, a new date each call)", |b| {
         b.iter(|| solar_angles(black_box(utc), SolarPositionModel::Reference))
     });
@@ -232,14 +235,14 @@ fn atmosphere(c: &mut Criterion, f: &Fixture) {
             )
         })
     });
-    // What the step-start `air_state` of the simulation does: geodetic point, MET with the
-    // date's solar terms memoised (they change once a day), wind.
+    // What the step-start `air_state` of the simulation does: geodetic point as sines and
+    // cosines, MET with the date's solar terms memoised (they change once a day), wind.
     let mut day = MetDayMemo::default();
     g.bench_function("step-start air state (geodetic + MET + wind)", |b| {
         b.iter(|| {
-            let gg = fixed_to_geodetic(&(black_box(&f.t_fixed) * black_box(&r)));
+            let gg = fixed_to_geodetic_trig(&(black_box(&f.t_fixed) * black_box(&r)));
             let wind = reference_wind_j2000(&r);
-            let a = atm.evaluate(&mut day, utc, gg.lat_rad, gg.lon_rad, gg.alt_m);
+            let a = atm.evaluate_trig(&mut day, utc, &gg);
             (a, wind)
         })
     });
