@@ -639,8 +639,8 @@ const DIURNAL_BETA_SIN_COS: (f64, f64) = (-0.601_815_004_593_434_4, 0.798_635_52
 /// φ, δ, λ and H_G by the addition theorems, and sin and cos of p sin(H + γ) (|·| ≤ 0.105) from
 /// their Taylor series; so the geodetic point needs no arctangent, and the chain from the
 /// position to T∞ has two sine-cosines (δ and H_G, which depend on time only) and square roots
-/// in place of two arctangents and four trigonometric calls. Agrees with the angle form to
-/// ~1e-13 K (the test against [`exospheric_temperature_from_angles`]).
+/// in place of two arctangents and four trigonometric calls. Agrees with the angle form within
+/// 4.6e-13 K (the test against the angle form, `exospheric_temperature_from_angles`).
 fn exospheric_temperature(
     activity: ActivityTerms,
     f107_avg: f64,
