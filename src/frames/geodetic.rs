@@ -194,9 +194,10 @@ pub fn geodetic_to_fixed(g: &Geodetic) -> Vec3 {
     WGS84.to_fixed(g)
 }
 
-/// Height above the WGS-84 ellipsoid (m) of an Earth-fixed position.
+/// Height above the WGS-84 ellipsoid (m) of an Earth-fixed position ([`fixed_to_geodetic`]'s,
+/// without the angles' arctangents).
 pub fn altitude_m(r_fixed: &Vec3) -> f64 {
-    WGS84.from_fixed(r_fixed).alt_m
+    WGS84.normal(r_fixed).alt_m
 }
 
 #[cfg(test)]

@@ -16,7 +16,9 @@ use crate::environment::third_body::{
 };
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
-use crate::frames::geodetic::{fixed_to_geodetic, fixed_to_geodetic_trig, Geodetic, GeodeticTrig};
+use crate::frames::geodetic::{
+    altitude_m, fixed_to_geodetic, fixed_to_geodetic_trig, Geodetic, GeodeticTrig,
+};
 use crate::frames::moon_orientation::MoonOrientation;
 use crate::frames::time::TimeModel;
 use crate::math::{Mat3, Quat, Vec3};
@@ -1252,16 +1254,19 @@ fn air_state(
     t_j2000_to_fixed: &Mat3,
     met_day: &mut MetDayMemo,
 ) -> Result<AirState, AirError> {
-    // The constant density ignores the place: no geodetic point for it (0, 0, 0 is passed).
-    // MET takes the point as sines and cosines: no arctangent precedes it.
+    // The constant density ignores the place: no geodetic point for it (latitude, longitude
+    // and height 0 are passed). MET takes the point as sines and cosines: no arctangent
+    // precedes it.
     let g = if atm.depends_on_position() {
         fixed_to_geodetic_trig(&(t_j2000_to_fixed * r_j2000))
     } else {
-        GeodeticTrig::from_angles(&Geodetic {
-            lat_rad: 0.0,
-            lon_rad: 0.0,
+        GeodeticTrig {
+            sin_lat: 0.0,
+            cos_lat: 1.0,
+            sin_lon: 0.0,
+            cos_lon: 1.0,
             alt_m: 0.0,
-        })
+        }
     };
     let wind = reference_wind_j2000(r_j2000);
     let utc = time.utc_j2000_s(t);
@@ -1286,8 +1291,8 @@ fn air_range_check(
     if !atm.depends_on_position() {
         return Ok(());
     }
-    let g = fixed_to_geodetic_trig(&(t_j2000_to_fixed * r_j2000));
-    atm.check_altitude(g.alt_m).map_err(|e| air_error(t, e))
+    atm.check_altitude(altitude_m(&(t_j2000_to_fixed * r_j2000)))
+        .map_err(|e| air_error(t, e))
 }
 
 fn air_error(t: f64, e: AtmosphereError) -> AirError {

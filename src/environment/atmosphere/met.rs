@@ -354,9 +354,8 @@ impl MetModel {
         longitude_rad: f64,
         altitude_m: f64,
     ) -> Result<MetState, AtmosphereError> {
-        if !(latitude_rad.is_finite() && longitude_rad.is_finite()) {
-            return Err(AtmosphereError::NonFiniteInput);
-        }
+        // Non-finite angles give non-finite sines, which `evaluate_with_terms` reports after
+        // its altitude check (the order the angle form always had).
         let at = GeodeticTrig::from_angles(&Geodetic {
             lat_rad: latitude_rad,
             lon_rad: longitude_rad,
