@@ -255,6 +255,46 @@ pub fn max_abs_diff(a: &Mat3, b: &Mat3) -> f64 {
     (a - b).abs().max()
 }
 
+/// Two IEEE divisions as one instruction where the target has one (x86-64: SSE2's `divpd`,
+/// always present). Every lane is correctly rounded, so the result has the bits of the two
+/// scalar divisions; only the latency changes (one division's instead of two in a row).
+#[inline(always)]
+pub fn div2(n: [f64; 2], d: [f64; 2]) -> [f64; 2] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_cvtsd_f64, _mm_div_pd, _mm_set_pd, _mm_unpackhi_pd};
+        // Built and taken apart in registers (an array through memory stalls the load on two
+        // stores).
+        // SAFETY: SSE2 is part of the x86-64 baseline.
+        unsafe {
+            let q = _mm_div_pd(_mm_set_pd(n[1], n[0]), _mm_set_pd(d[1], d[0]));
+            [_mm_cvtsd_f64(q), _mm_cvtsd_f64(_mm_unpackhi_pd(q, q))]
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [n[0] / d[0], n[1] / d[1]]
+    }
+}
+
+/// Two IEEE square roots as one instruction where the target has one (see [`div2`]).
+#[inline(always)]
+pub fn sqrt2(x: [f64; 2]) -> [f64; 2] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+        // SAFETY: as in `div2`.
+        unsafe {
+            let r = _mm_sqrt_pd(_mm_set_pd(x[1], x[0]));
+            [_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r))]
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        [x[0].sqrt(), x[1].sqrt()]
+    }
+}
+
 /// Σ c_k T_k(x) by Clenshaw's recurrence, the degree-0 coefficient added last: for a large
 /// c_0 (the lunar ψ ≈ 5 000 rad) the small terms are summed first, at full precision. The one
 /// Chebyshev evaluator of the crate: the SPK reader (`environment::spice::spk`), the libration
@@ -489,6 +529,42 @@ impl TestRng {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The paired division and square root are the scalar operations lane by lane, bit for
+    /// bit: signed zeros, subnormals, infinities, NaN, negative square roots, huge quotients.
+    #[test]
+    fn paired_division_and_root_are_scalar_bits() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 3.0,
+            -5e-324,
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            6.8e6,
+            3.986004415e14,
+        ];
+        let mut z: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..2000 {
+            z ^= z << 13;
+            z ^= z >> 7;
+            z ^= z << 17;
+            xs.push(f64::from_bits(z));
+        }
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan());
+        for w in xs.windows(4) {
+            let q = div2([w[0], w[1]], [w[2], w[3]]);
+            assert!(same(q[0], w[0] / w[2]) && same(q[1], w[1] / w[3]), "{w:?}");
+            let r = sqrt2([w[0], w[3]]);
+            assert!(same(r[0], w[0].sqrt()) && same(r[1], w[3].sqrt()), "{w:?}");
+        }
+    }
 
     /// The element-by-element transform is the matrix sum of its definition, bit for bit
     /// (zero parts, negative s² − |v|² and the identity included).

@@ -24,7 +24,7 @@
 //! as [`JEOD_GM_SUN_M3_S2`] and [`JEOD_GM_MOON_M3_S2`]. The difference is 1.4e-10 (Sun) and
 //! 1.0e-7 (Moon) relative, i.e. < 2e-13 m/s² on a low Earth orbit.
 
-use crate::math::Vec3;
+use crate::math::{div2, sqrt2, Vec3};
 
 /// μ of the Sun in JEOD's gravity data (`sun_spherical`), m³/s².
 pub const JEOD_GM_SUN_M3_S2: f64 = 1.327_124_40e20;
@@ -79,6 +79,38 @@ pub fn third_body_accel_at(r_sat_m: &Vec3, body: &BodyPosition, gm_body: f64) ->
     let rel2 = rel.norm_squared();
     let rel3 = rel2 * rel2.sqrt();
     -(gm_body / rel3) * (r_sat_m + battin_f(q) * r_body_m)
+}
+
+/// [`third_body_accel_at`] of two bodies at once (the Sun and the Moon): the same operations
+/// lane by lane, with each pair of divisions and square roots as one instruction
+/// ([`div2`], [`sqrt2`]), so the results have the bits of two single calls.
+#[inline]
+pub fn third_body_accel_pair_at(
+    r_sat_m: &Vec3,
+    a: &BodyPosition,
+    gm_a: f64,
+    b: &BodyPosition,
+    gm_b: f64,
+) -> (Vec3, Vec3) {
+    let [qa, qb] = div2(
+        [
+            r_sat_m.dot(&(r_sat_m - a.two_r_m)),
+            r_sat_m.dot(&(r_sat_m - b.two_r_m)),
+        ],
+        [a.r2_m2, b.r2_m2],
+    );
+    let rel_a = a.r_m - r_sat_m;
+    let rel_b = b.r_m - r_sat_m;
+    let rel2 = [rel_a.norm_squared(), rel_b.norm_squared()];
+    let rel = sqrt2(rel2);
+    // battin_f of both q.
+    let [sa, sb] = sqrt2([1.0 + qa, 1.0 + qb]);
+    let [fa, fb] = div2(
+        [qa * (3.0 + qa * (3.0 + qa)), qb * (3.0 + qb * (3.0 + qb))],
+        [1.0 + (1.0 + qa) * sa, 1.0 + (1.0 + qb) * sb],
+    );
+    let [ka, kb] = div2([gm_a, gm_b], [rel2[0] * rel[0], rel2[1] * rel[1]]);
+    (-ka * (r_sat_m + fa * a.r_m), -kb * (r_sat_m + fb * b.r_m))
 }
 
 #[cfg(test)]
@@ -195,6 +227,31 @@ mod tests {
                 .iter()
                 .zip(y.iter())
                 .all(|(a, b)| a.to_bits() == b.to_bits()));
+        }
+    }
+
+    /// Both bodies at once give the single calls' bits, Sun and Moon, orbits from LEO to
+    /// beyond GEO (and a satellite near the Moon).
+    #[test]
+    fn pair_is_two_single_calls_bit_for_bit() {
+        let (s, m) = (BodyPosition::new(sun()), BodyPosition::new(moon()));
+        let bits = |v: &Vec3| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        for k in 0..20_000 {
+            let a = k as f64 * 0.000_731;
+            let rad = 6.6e6 * (1.0 + (k % 97) as f64 * 0.07);
+            let r = Vec3::new(
+                rad * a.cos(),
+                rad * a.sin() * 0.9,
+                rad * (2.7 * a).sin() * 0.4,
+            );
+            let r = if k % 1000 == 0 { moon() * 0.99 } else { r };
+            let (ps, pm) = third_body_accel_pair_at(&r, &s, GM_SUN, &m, GM_MOON);
+            assert_eq!(bits(&ps), bits(&third_body_accel_at(&r, &s, GM_SUN)), "{r}");
+            assert_eq!(
+                bits(&pm),
+                bits(&third_body_accel_at(&r, &m, GM_MOON)),
+                "{r}"
+            );
         }
     }
 

@@ -12,7 +12,8 @@ use crate::environment::ephemeris::Ephemeris;
 use crate::environment::gravity::{GravityField, SphericalHarmonicGravity};
 use crate::environment::spice::{Kernels, SpiceError};
 use crate::environment::third_body::{
-    third_body_accel, third_body_accel_at, BodyPosition, JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2,
+    third_body_accel, third_body_accel_at, third_body_accel_pair_at, BodyPosition,
+    JEOD_GM_MOON_M3_S2, JEOD_GM_SUN_M3_S2,
 };
 use crate::frames::attitude::{initial_attitude, t_j2000_to_lvlh, transform_to_euler, InitialRate};
 use crate::frames::earth_orientation::{EarthAttitude, EarthOrientation, PnCache, RnpMode};
@@ -1405,11 +1406,16 @@ impl Models {
         // they run in its shadow (and are added after it, in the same order as always).
         // TT stands in for TDB (see the ephemeris module for the size of that approximation).
         let third = memo.sun_moon.as_ref().map(|(sun_m, moon_m)| {
-            (
-                self.sun.then(|| third_body_accel_at(r, sun_m, self.gm_sun)),
-                self.moon
-                    .then(|| third_body_accel_at(r, moon_m, self.gm_moon)),
-            )
+            if self.sun && self.moon {
+                let (s, m) = third_body_accel_pair_at(r, sun_m, self.gm_sun, moon_m, self.gm_moon);
+                (Some(s), Some(m))
+            } else {
+                (
+                    self.sun.then(|| third_body_accel_at(r, sun_m, self.gm_sun)),
+                    self.moon
+                        .then(|| third_body_accel_at(r, moon_m, self.gm_moon)),
+                )
+            }
         });
         let mut gradient_fixed = None;
         let mut grav = match (&mut scratch.harmonics, &earth) {
