@@ -452,7 +452,7 @@ impl SphericalHarmonicGravity {
                 "groups of four orders: 0..=D in two or three"
             )
         };
-        let (r2, r, sh, rho) = self.geometry(r_m);
+        let (r2, r, sh, rho) = self.geometry_lanes::<L>(r_m);
         let (s, t, u) = (sh.x, sh.y, sh.z);
         let (urho, rho2) = (u * rho, rho * rho);
 
@@ -531,6 +531,18 @@ impl SphericalHarmonicGravity {
         let r2 = r_m.norm_squared();
         let r = r2.sqrt();
         (r2, r, r_m / r, self.radius / r)
+    }
+
+    /// [`Self::geometry`] with its four divisions by |r| as one vector division (the same
+    /// bits, one division's latency at the head of the field's chain).
+    #[inline(always)]
+    fn geometry_lanes<L: lanes::Lane4>(&self, r_m: &Vec3) -> (f64, f64, Vec3, f64) {
+        let r2 = r_m.norm_squared();
+        let r = r2.sqrt();
+        let [x, y, z, rho] = L::from_array([r_m.x, r_m.y, r_m.z, self.radius])
+            .div(L::splat(r))
+            .to_array();
+        (r2, r, Vec3::new(x, y, z), rho)
     }
 
     /// `D > 0`: the kernel for degree = order = `D` (the caller checked); `D = 0`: any size.
@@ -712,6 +724,7 @@ mod lanes {
         fn to_array(self) -> [f64; 4];
         fn add(self, b: Self) -> Self;
         fn mul(self, b: Self) -> Self;
+        fn div(self, b: Self) -> Self;
         /// `self · b + c`, rounded once.
         fn mul_add(self, b: Self, c: Self) -> Self;
         /// `self · b − c`, rounded once.
@@ -746,6 +759,10 @@ mod lanes {
         #[inline(always)]
         fn mul(self, b: Self) -> Self {
             std::array::from_fn(|l| self[l] * b[l])
+        }
+        #[inline(always)]
+        fn div(self, b: Self) -> Self {
+            std::array::from_fn(|l| self[l] / b[l])
         }
         #[inline(always)]
         fn mul_add(self, b: Self, c: Self) -> Self {
@@ -805,6 +822,10 @@ mod lanes {
         #[inline(always)]
         fn mul(self, b: Self) -> Self {
             Self(unsafe { _mm256_mul_pd(self.0, b.0) })
+        }
+        #[inline(always)]
+        fn div(self, b: Self) -> Self {
+            Self(unsafe { _mm256_div_pd(self.0, b.0) })
         }
         #[inline(always)]
         fn mul_add(self, b: Self, c: Self) -> Self {
