@@ -10,7 +10,8 @@ the 3B work, astrodyn 0.2.0 on the 3B work.
 * astrodyn 0.2.0 (crates.io, a Rust port of JEOD): `benches/peers/astrodyn/`, its own cargo
   project (not in this workspace, not in CI): its GGM05C fixture 8×8, its IAU-1976/1980
   precession–nutation (60 s refresh, JEOD's schedule) and GAST, TAI−UTC 32 s, TAI−UT1 32.469 s;
-  whole-process CPU time. Built here with `cargo build --release` in that folder when missing.
+  whole-process CPU time. Built here with `cargo build --release` in that folder (the same
+  release settings as ours: fat LTO, one code-generation unit).
 
 Each peer's distance from the JEOD reference rows of case 3B (`tests/data/RUN_3B_state_rows.csv`,
 36 rows between 0 and 28 800 s): the largest |r − r_ref| over the rows, metres.
@@ -103,8 +104,8 @@ def main():
 
     # astrodyn 0.2.0.
     if not args.no_astrodyn:
-        if not os.path.exists(PEER_EXE):
-            subprocess.run(["cargo", "build", "--release"], cwd=PEER_DIR, check=True)
+        # Always through cargo: a no-op when fresh, a rebuild when the peer's profile changed.
+        subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=PEER_DIR, check=True)
         cmd = [PEER_EXE, str(duration)] + [repr(x) for x in q0 + w0]
         best, text, ratios = 1e9, None, []
         for i in range(args.repeat):
