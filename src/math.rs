@@ -262,14 +262,9 @@ pub fn max_abs_diff(a: &Mat3, b: &Mat3) -> f64 {
 pub fn div2(n: [f64; 2], d: [f64; 2]) -> [f64; 2] {
     #[cfg(target_arch = "x86_64")]
     {
-        use std::arch::x86_64::{_mm_cvtsd_f64, _mm_div_pd, _mm_set_pd, _mm_unpackhi_pd};
-        // Built and taken apart in registers (an array through memory stalls the load on two
-        // stores).
+        use std::arch::x86_64::_mm_div_pd;
         // SAFETY: SSE2 is part of the x86-64 baseline.
-        unsafe {
-            let q = _mm_div_pd(_mm_set_pd(n[1], n[0]), _mm_set_pd(d[1], d[0]));
-            [_mm_cvtsd_f64(q), _mm_cvtsd_f64(_mm_unpackhi_pd(q, q))]
-        }
+        sse2_pair::unpack(unsafe { _mm_div_pd(sse2_pair::pack(n), sse2_pair::pack(d)) })
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
@@ -282,16 +277,33 @@ pub fn div2(n: [f64; 2], d: [f64; 2]) -> [f64; 2] {
 pub fn sqrt2(x: [f64; 2]) -> [f64; 2] {
     #[cfg(target_arch = "x86_64")]
     {
-        use std::arch::x86_64::{_mm_cvtsd_f64, _mm_set_pd, _mm_sqrt_pd, _mm_unpackhi_pd};
+        use std::arch::x86_64::_mm_sqrt_pd;
         // SAFETY: as in `div2`.
-        unsafe {
-            let r = _mm_sqrt_pd(_mm_set_pd(x[1], x[0]));
-            [_mm_cvtsd_f64(r), _mm_cvtsd_f64(_mm_unpackhi_pd(r, r))]
-        }
+        sse2_pair::unpack(unsafe { _mm_sqrt_pd(sse2_pair::pack(x)) })
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
         [x[0].sqrt(), x[1].sqrt()]
+    }
+}
+
+/// [`div2`]'s and [`sqrt2`]'s pairs built and taken apart in registers (an array through
+/// memory stalls the load on two stores). SSE2 is part of the x86-64 baseline, so the
+/// intrinsics are safe to call here.
+#[cfg(target_arch = "x86_64")]
+mod sse2_pair {
+    use std::arch::x86_64::{__m128d, _mm_cvtsd_f64, _mm_set_pd, _mm_unpackhi_pd};
+
+    #[inline(always)]
+    pub fn pack(x: [f64; 2]) -> __m128d {
+        // SAFETY: SSE2 (baseline).
+        unsafe { _mm_set_pd(x[1], x[0]) }
+    }
+
+    #[inline(always)]
+    pub fn unpack(v: __m128d) -> [f64; 2] {
+        // SAFETY: SSE2 (baseline).
+        unsafe { [_mm_cvtsd_f64(v), _mm_cvtsd_f64(_mm_unpackhi_pd(v, v))] }
     }
 }
 

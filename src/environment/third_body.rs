@@ -34,8 +34,15 @@ pub const JEOD_GM_MOON_M3_S2: f64 = 4.902_801_076e12;
 /// Battin's f(q) = (1 + q)^{3/2} − 1, evaluated without cancellation for small q.
 #[inline]
 pub fn battin_f(q: f64) -> f64 {
-    let s = (1.0 + q) * (1.0 + q).sqrt();
-    q * (3.0 + q * (3.0 + q)) / (1.0 + s)
+    let (num, den) = battin_terms(q, (1.0 + q).sqrt());
+    num / den
+}
+
+/// Numerator and denominator of [`battin_f`] given √(1 + q): shared with the paired form,
+/// which takes the roots and the quotients two at a time.
+#[inline(always)]
+fn battin_terms(q: f64, sqrt_1_plus_q: f64) -> (f64, f64) {
+    (q * (3.0 + q * (3.0 + q)), 1.0 + (1.0 + q) * sqrt_1_plus_q)
 }
 
 /// Perturbing acceleration (m/s²) of a body with gravitational parameter `gm_body` (m³/s²) at
@@ -105,10 +112,8 @@ pub fn third_body_accel_pair_at(
     let rel = sqrt2(rel2);
     // battin_f of both q.
     let [sa, sb] = sqrt2([1.0 + qa, 1.0 + qb]);
-    let [fa, fb] = div2(
-        [qa * (3.0 + qa * (3.0 + qa)), qb * (3.0 + qb * (3.0 + qb))],
-        [1.0 + (1.0 + qa) * sa, 1.0 + (1.0 + qb) * sb],
-    );
+    let ((na, da), (nb, db)) = (battin_terms(qa, sa), battin_terms(qb, sb));
+    let [fa, fb] = div2([na, nb], [da, db]);
     let [ka, kb] = div2([gm_a, gm_b], [rel2[0] * rel[0], rel2[1] * rel[1]]);
     (-ka * (r_sat_m + fa * a.r_m), -kb * (r_sat_m + fb * b.r_m))
 }

@@ -452,7 +452,7 @@ impl SphericalHarmonicGravity {
                 "groups of four orders: 0..=D in two or three"
             )
         };
-        let (r2, r, sh, rho) = self.geometry_lanes::<L>(r_m);
+        let (r2, r, sh, rho) = self.geometry::<L>(r_m);
         let (s, t, u) = (sh.x, sh.y, sh.z);
         let (urho, rho2) = (u * rho, rho * rho);
 
@@ -525,18 +525,11 @@ impl SphericalHarmonicGravity {
         self.rows::<D, lanes::Avx2Fma>(r_m).acceleration
     }
 
-    /// Every kernel's start: |r|², |r|, the unit vector and ρ = R/|r|.
+    /// Every kernel's start: |r|², |r|, the unit vector and ρ = R/|r|, the four divisions by
+    /// |r| as one vector division where `L` has one (IEEE lane by lane: the bits of four
+    /// scalar divisions, one division's latency at the head of the field's chain).
     #[inline(always)]
-    fn geometry(&self, r_m: &Vec3) -> (f64, f64, Vec3, f64) {
-        let r2 = r_m.norm_squared();
-        let r = r2.sqrt();
-        (r2, r, r_m / r, self.radius / r)
-    }
-
-    /// [`Self::geometry`] with its four divisions by |r| as one vector division (the same
-    /// bits, one division's latency at the head of the field's chain).
-    #[inline(always)]
-    fn geometry_lanes<L: lanes::Lane4>(&self, r_m: &Vec3) -> (f64, f64, Vec3, f64) {
+    fn geometry<L: lanes::Lane4>(&self, r_m: &Vec3) -> (f64, f64, Vec3, f64) {
         let r2 = r_m.norm_squared();
         let r = r2.sqrt();
         let [x, y, z, rho] = L::from_array([r_m.x, r_m.y, r_m.z, self.radius])
@@ -548,7 +541,7 @@ impl SphericalHarmonicGravity {
     /// `D > 0`: the kernel for degree = order = `D` (the caller checked); `D = 0`: any size.
     #[inline(always)]
     fn eval<const GRAD: bool, const D: usize>(&mut self, r_m: &Vec3) -> GravitySample {
-        let (r2, r, sh, rho) = self.geometry(r_m);
+        let (r2, r, sh, rho) = self.geometry::<[f64; 4]>(r_m);
         let (s, t, u) = (sh.x, sh.y, sh.z);
 
         // Degree ≥ 2 sums: Σ ρⁿ F_n, Σ (n+1) ρⁿ F_n, Σ (n+1)(n+2) ρⁿ F_n, Σ ρⁿ G_n,
