@@ -180,6 +180,9 @@ struct Models {
     /// The Moon as central body (then the state is Moon-centred, MI axes = J2000 axes, and
     /// the harmonics are evaluated in the Moon's principal-axis frame).
     moon_central: Option<MoonCentral>,
+    /// The Earth's field is the only model besides the applied loads (3B and the other
+    /// harmonics-only cases): the RK4 steps' derivative calls take [`Models::field_only_loads`].
+    field_only: bool,
 }
 
 /// The Moon-centred models.
@@ -595,6 +598,11 @@ impl Simulation {
             atmosphere,
             drag_cda_over_m,
             gg_torque,
+            field_only: harmonics.is_some()
+                && moon_central.is_none()
+                && !(sc.third_body.sun || sc.third_body.moon)
+                && atmosphere.is_none()
+                && gg_torque.is_none(),
             moon_central,
         };
         let r = Vec3::from(sc.orbit.position_j2000_m);
@@ -812,6 +820,22 @@ impl Simulation {
         state_derivative(&st, &models.mp, &ev.loads)
     }
 
+    /// [`Self::derivative`] of a `field_only` run ([`Models::field_only_loads`]).
+    #[inline(always)]
+    fn field_only_derivative(
+        models: &Models,
+        scratch: &mut Scratch,
+        t: f64,
+        y: &StateVec,
+        ctx: &StepContext,
+    ) -> StateVec {
+        let st = BodyState::from_vec(y);
+        let loads = models
+            .field_only_loads(t, &st, ctx, scratch)
+            .unwrap_or_else(|| models.evaluate(t, &st, ctx, scratch, false).loads);
+        state_derivative(&st, &models.mp, &loads)
+    }
+
     /// Advances one integration step (RK4: exactly h; adaptive: one accepted step, not past
     /// `t_limit`).
     fn step_once(&mut self, t_limit: f64) -> Result<(), SimError> {
@@ -862,6 +886,11 @@ impl Simulation {
                     },
                     y1,
                 )
+            }
+            (StepKind::Rk4 { dt }, None) if models.field_only => {
+                let mut f =
+                    |t: f64, y: &StateVec| Self::field_only_derivative(models, scratch, t, y, ctx);
+                (t0 + dt, rk4_step(&mut f, t0, &y, dt))
             }
             (StepKind::Rk4 { dt }, None) => (t0 + dt, rk4_step(&mut f, t0, &y, dt)),
             (_, a) => {
@@ -1377,6 +1406,59 @@ impl Models {
         }
     }
 
+    /// The applied forces' acceleration (J2000, m/s²), and the J2000-to-body matrix when a
+    /// body-axes force or a torque model needs it.
+    #[inline(always)]
+    fn applied_accel(&self, state: &BodyState, ctx: &StepContext) -> (Option<Mat3>, Vec3) {
+        // The body-to-J2000 rotation only where a body-axes force or a torque model needs it:
+        // a zero body force rotates to zero, and adding that zero to the J2000 force leaves it
+        // unchanged, so skipping the rotation gives the same bits.
+        let t_body = (self.gg_torque.is_some() || ctx.force_body_n != Vec3::zeros())
+            .then(|| state.t_j2000_to_body());
+        let force_j2000 = match &t_body {
+            Some(tb) if ctx.force_body_n != Vec3::zeros() => {
+                tb.transpose() * ctx.force_body_n + ctx.force_j2000_n
+            }
+            _ => ctx.force_j2000_n,
+        };
+        // Zero force (the orbital cases without applied loads): ±0/m is the same ±0, without
+        // three divisions per derivative call.
+        let nongrav = if force_j2000 == Vec3::zeros() {
+            force_j2000
+        } else {
+            force_j2000 / self.mp.mass_kg
+        };
+        (t_body, nongrav)
+    }
+
+    /// [`Self::evaluate`]'s loads for a derivative call when the field is the only model
+    /// besides the applied loads (`field_only`): the same operations in the same order (so
+    /// the same bits), without the general path's branches over absent models and its
+    /// evaluation record (~5 % of 3B's instructions). `None` (the caller takes the general
+    /// path) if the memo has no Earth attitude or there is no field.
+    #[inline(always)]
+    fn field_only_loads(
+        &self,
+        t: f64,
+        state: &BodyState,
+        ctx: &StepContext,
+        scratch: &mut Scratch,
+    ) -> Option<Loads> {
+        let pn_epoch = scratch.pn_epoch(&self.earth, ctx.t_step);
+        let slot = self.memo_slot(scratch, t, pn_epoch, true);
+        let (Some(e), Some(sh)) = (&scratch.time_memo[slot].earth, &mut scratch.harmonics) else {
+            return None;
+        };
+        let tf = &e.t_j2000_to_fixed;
+        let grav = tf.transpose() * sh.acceleration(&(tf * state.r_j2000_m));
+        let (_, nongrav) = self.applied_accel(state, ctx);
+        Some(Loads {
+            grav_accel_j2000: grav,
+            nongrav_accel_j2000: nongrav,
+            torque_body: ctx.torque_body_nm,
+        })
+    }
+
     /// All models at (t, state) with the step's held quantities. `for_output` also fills the
     /// Earth orientation and atmosphere of the evaluation when the derivative would not need
     /// them.
@@ -1446,24 +1528,7 @@ impl Models {
                 grav += a;
             }
         }
-        // The body-to-J2000 rotation only where a body-axes force or a torque model needs it:
-        // a zero body force rotates to zero, and adding that zero to the J2000 force leaves it
-        // unchanged, so skipping the rotation gives the same bits.
-        let t_body = (self.gg_torque.is_some() || ctx.force_body_n != Vec3::zeros())
-            .then(|| state.t_j2000_to_body());
-        let force_j2000 = match &t_body {
-            Some(tb) if ctx.force_body_n != Vec3::zeros() => {
-                tb.transpose() * ctx.force_body_n + ctx.force_j2000_n
-            }
-            _ => ctx.force_j2000_n,
-        };
-        // Zero force (the orbital cases without applied loads): ±0/m is the same ±0, without
-        // three divisions per derivative call.
-        let mut nongrav = if force_j2000 == Vec3::zeros() {
-            force_j2000
-        } else {
-            force_j2000 / self.mp.mass_kg
-        };
+        let (t_body, mut nongrav) = self.applied_accel(state, ctx);
         let air = match (&self.atmosphere, self.continuous, earth) {
             (Some(atm), true, Some(e)) => Some(
                 air_state(
@@ -1821,5 +1886,47 @@ mod tests {
         }
         b.advance_to(2.0).unwrap();
         assert_eq!(a.outputs(), b.outputs());
+    }
+
+    #[test]
+    fn field_only_path_gives_the_general_paths_bits() {
+        // 3B as it is, and with body and J2000 forces and a torque switching on and off:
+        // the field-only derivative against the general one, bit for bit.
+        use crate::sim::scenario::{LoadFrame, LoadKind, LoadSpec};
+        let plain = crate::sim::scenario::case("3B").unwrap();
+        let mut loaded = plain.clone();
+        for (kind, frame, value) in [
+            (LoadKind::Force, LoadFrame::Body, [0.3, -0.2, 0.1]),
+            (LoadKind::Force, LoadFrame::J2000, [-0.1, 0.05, 0.2]),
+            (LoadKind::Torque, LoadFrame::Body, [1e-3, 2e-3, -1e-3]),
+        ] {
+            loaded.loads.push(LoadSpec {
+                kind,
+                frame,
+                value,
+                start_s: 0.5,
+                end_s: 1.5,
+            });
+        }
+        let mut ends = Vec::new();
+        for sc in [plain, loaded] {
+            let mut fast = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+            assert!(fast.models.field_only);
+            let mut general = fast.clone();
+            general.models.field_only = false;
+            fast.advance_to(2.0).unwrap();
+            general.advance_to(2.0).unwrap();
+            assert_eq!(fast.state, general.state);
+            ends.push(fast.state);
+        }
+        // The loads acted (on the orbit and on the attitude).
+        assert_ne!(ends[0].v_j2000_m_s, ends[1].v_j2000_m_s);
+        assert_ne!(ends[0].w_body_rad_s, ends[1].w_body_rad_s);
+        // Any other model takes the general path.
+        for case in ["2", "FULL", "7A"] {
+            let sc = crate::sim::scenario::case(case).unwrap();
+            let sim = Simulation::new(&sc, &DataDir::default_for_cli()).unwrap();
+            assert!(!sim.models.field_only, "{case}");
+        }
     }
 }
