@@ -820,22 +820,6 @@ impl Simulation {
         state_derivative(&st, &models.mp, &ev.loads)
     }
 
-    /// [`Self::derivative`] of a `field_only` run ([`Models::field_only_loads`]).
-    #[inline(always)]
-    fn field_only_derivative(
-        models: &Models,
-        scratch: &mut Scratch,
-        t: f64,
-        y: &StateVec,
-        ctx: &StepContext,
-    ) -> StateVec {
-        let st = BodyState::from_vec(y);
-        let loads = models
-            .field_only_loads(t, &st, ctx, scratch)
-            .unwrap_or_else(|| models.evaluate(t, &st, ctx, scratch, false).loads);
-        state_derivative(&st, &models.mp, &loads)
-    }
-
     /// Advances one integration step (RK4: exactly h; adaptive: one accepted step, not past
     /// `t_limit`).
     fn step_once(&mut self, t_limit: f64) -> Result<(), SimError> {
@@ -888,8 +872,14 @@ impl Simulation {
                 )
             }
             (StepKind::Rk4 { dt }, None) if models.field_only => {
-                let mut f =
-                    |t: f64, y: &StateVec| Self::field_only_derivative(models, scratch, t, y, ctx);
+                // The derivative by `Models::field_only_loads`.
+                let mut f = |t: f64, y: &StateVec| {
+                    let st = BodyState::from_vec(y);
+                    let loads = models
+                        .field_only_loads(t, &st, ctx, scratch)
+                        .unwrap_or_else(|| models.evaluate(t, &st, ctx, scratch, false).loads);
+                    state_derivative(&st, &models.mp, &loads)
+                };
                 (t0 + dt, rk4_step(&mut f, t0, &y, dt))
             }
             (StepKind::Rk4 { dt }, None) => (t0 + dt, rk4_step(&mut f, t0, &y, dt)),
