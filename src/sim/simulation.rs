@@ -872,15 +872,15 @@ impl Simulation {
                 )
             }
             (StepKind::Rk4 { dt }, None) if models.field_only => {
-                // The derivative by `Models::field_only_loads`.
-                let mut f = |t: f64, y: &StateVec| {
+                // The derivative by `Models::field_only_loads` (in place of the general `f`).
+                let mut field_only = |t: f64, y: &StateVec| {
                     let st = BodyState::from_vec(y);
                     let loads = models
                         .field_only_loads(t, &st, ctx, scratch)
                         .unwrap_or_else(|| models.evaluate(t, &st, ctx, scratch, false).loads);
                     state_derivative(&st, &models.mp, &loads)
                 };
-                (t0 + dt, rk4_step(&mut f, t0, &y, dt))
+                (t0 + dt, rk4_step(&mut field_only, t0, &y, dt))
             }
             (StepKind::Rk4 { dt }, None) => (t0 + dt, rk4_step(&mut f, t0, &y, dt)),
             (_, a) => {
