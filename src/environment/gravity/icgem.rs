@@ -102,17 +102,73 @@ fn parse_f64(tok: &str) -> Option<f64> {
     v.is_finite().then_some(v)
 }
 
+/// The lines of `text` exactly as [`str::lines`] gives them (split at `\n`, one `\r` before
+/// it dropped), the breaks found by `memchr`'s vector search: the std splitter cost 16 M of
+/// the 39 M instructions of an 8×8 read of the 4 MB GGM05C file, which every 3B and FULL run
+/// makes (with the plain degree/order reading below, 39.4 → 18.6 M). `memchr_iter` and the
+/// portable searcher measured 1.2 and 5.4 M more.
+fn text_lines(text: &str) -> impl Iterator<Item = &str> {
+    let mut rest = text;
+    std::iter::from_fn(move || {
+        if rest.is_empty() {
+            return None;
+        }
+        Some(match memchr::memchr(b'\n', rest.as_bytes()) {
+            Some(i) => {
+                // Splitting at an ASCII byte keeps both parts valid UTF-8.
+                let line = &rest[..i];
+                rest = &rest[i + 1..];
+                line.strip_suffix('\r').unwrap_or(line)
+            }
+            None => std::mem::take(&mut rest),
+        })
+    })
+}
+
+/// The degree and order of a `gfc`/`gfct` line written plainly — the key at the line start,
+/// spaces or tabs, two unsigned decimal integers of at most 18 digits, each ended by ASCII
+/// whitespace or the line end — read from its bytes; `None` for any other form, which
+/// [`fields_degree_order`] reads. Where this gives a value it is that function's.
+fn plain_degree_order(line: &[u8]) -> Option<(usize, usize)> {
+    let rest = line
+        .strip_prefix(b"gfct")
+        .or_else(|| line.strip_prefix(b"gfc"))?;
+    let mut i = 0;
+    let mut int = || {
+        let gap_start = i;
+        while i < rest.len() && matches!(rest[i], b' ' | b'\t') {
+            i += 1;
+        }
+        let digits_start = i;
+        let mut v = 0usize;
+        while i < rest.len() && rest[i].is_ascii_digit() {
+            v = v * 10 + usize::from(rest[i] - b'0');
+            i += 1;
+        }
+        let ends = rest.get(i).is_none_or(u8::is_ascii_whitespace);
+        let digits = i - digits_start;
+        (digits_start > gap_start && digits > 0 && digits <= 18 && ends).then_some(v)
+    };
+    Some((int()?, int()?))
+}
+
+/// The degree and order of a `gfc`/`gfct` line from its first three whitespace-separated
+/// fields, as the full reader takes them.
+fn fields_degree_order(line: &str) -> Option<(usize, usize)> {
+    let mut fields = line.split_ascii_whitespace();
+    if !matches!(fields.next(), Some("gfc" | "gfct")) {
+        return None;
+    }
+    let mut int = || fields.next().and_then(|t| t.parse::<usize>().ok());
+    Some((int()?, int()?))
+}
+
 /// Whether `line` is a `gfc`/`gfct` line of a degree in `(degree_used, max_degree]` with a
 /// valid order, read from its first three fields only.
 fn coefficient_above(line: &str, degree_used: usize, max_degree: usize) -> bool {
-    let mut fields = line.split_ascii_whitespace();
-    if !matches!(fields.next(), Some("gfc" | "gfct")) {
-        return false;
-    }
-    let mut int = || fields.next().and_then(|t| t.parse::<usize>().ok());
-    match (int(), int()) {
-        (Some(n), Some(m)) => n > degree_used && n <= max_degree && m <= n,
-        _ => false,
+    match plain_degree_order(line.as_bytes()).or_else(|| fields_degree_order(line)) {
+        Some((n, m)) => n > degree_used && n <= max_degree && m <= n,
+        None => false,
     }
 }
 
@@ -178,7 +234,7 @@ impl GravityField {
             message,
         };
 
-        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l));
+        let mut lines = text_lines(text).enumerate().map(|(i, l)| (i + 1, l));
         let mut modelname: Option<String> = None;
         let mut gm: Option<f64> = None;
         let mut radius: Option<f64> = None;
@@ -490,6 +546,85 @@ mod tests {
 
     fn load(body: &str) -> Result<GravityField, GfcError> {
         GravityField::from_gfc_str(body, "test.gfc")
+    }
+
+    #[test]
+    fn text_lines_are_the_std_lines() {
+        // Every string of up to 8 characters over these, the line-break edge cases included.
+        let alphabet = ['a', '\r', '\n', ' ', 'é'];
+        let mut strings = vec![String::new()];
+        let mut checked = 0;
+        for _ in 0..8 {
+            strings = strings
+                .iter()
+                .flat_map(|s| alphabet.iter().map(move |c| format!("{s}{c}")))
+                .collect();
+            for s in &strings {
+                assert_eq!(
+                    text_lines(s).collect::<Vec<_>>(),
+                    s.lines().collect::<Vec<_>>(),
+                    "{s:?}"
+                );
+                checked += 1;
+            }
+        }
+        assert_eq!(text_lines("").count(), 0);
+        assert!(checked > 480_000);
+    }
+
+    #[test]
+    fn plain_degree_order_is_the_fields_reading() {
+        let keys = ["gfc", "gfct", "gfcx", "gfctt", " gfc", "GFC", "trnd", "gf"];
+        let gaps = ["", " ", "  ", "\t", " \t", "\u{a0}", "\r", "\x0c"];
+        let ints = [
+            "0",
+            "8",
+            "360",
+            "007",
+            "+3",
+            "-1",
+            "3a",
+            "",
+            "999999999999999999",
+            "9999999999999999999",
+            "99999999999999999999999",
+        ];
+        let tails = ["", " ", " 1.0D-06 2.5E-07", "\t0.1", "x", "\r", "é"];
+        let (mut plain, mut total) = (0, 0);
+        for k in keys {
+            for g1 in gaps {
+                for n in ints {
+                    for g2 in gaps {
+                        for m in ints {
+                            for t in tails {
+                                let line = format!("{k}{g1}{n}{g2}{m}{t}");
+                                let fields = fields_degree_order(&line);
+                                total += 1;
+                                if let Some(v) = plain_degree_order(line.as_bytes()) {
+                                    assert_eq!(Some(v), fields, "{line:?}");
+                                    plain += 1;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // The plain form is read by bytes; the rest fall back to the fields.
+        assert_eq!(
+            plain_degree_order(b"gfc    2    1 -0.2D-09 0.1"),
+            Some((2, 1))
+        );
+        assert_eq!(plain_degree_order(b"gfct 36 36"), Some((36, 36)));
+        assert!(plain > 1000 && plain < total / 4, "{plain} of {total}");
+        assert!(coefficient_above("gfc  9 3 1 1", 8, 360));
+        assert!(!coefficient_above("gfc  8 3 1 1", 8, 360));
+        assert!(!coefficient_above("gfc  9 10 1 1", 8, 360));
+        assert!(!coefficient_above("gfc 361 0 1 1", 8, 360));
+        assert!(
+            coefficient_above(" gfc +9 3", 8, 360),
+            "the fields' reading"
+        );
     }
 
     #[test]
