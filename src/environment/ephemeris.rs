@@ -150,7 +150,6 @@ pub struct Ephemeris {
     end_s: f64,
     record_s: f64,
     n_records: usize,
-    record_len: usize,
     bodies: [BodyLayout; 3],
     au_km: f64,
     emrat: f64,
@@ -158,12 +157,11 @@ pub struct Ephemeris {
     gmb_au3_day2: f64,
     clight_km_s: f64,
     denum: f64,
-    coeffs: Vec<f64>,
     /// Subinterval length of each body, s: `record_s / n_sub`.
     sub_s: [f64; 3],
-    /// The positions-only evaluation's copy of the coefficients ([`crate::math::clenshaw_lanes`]'s
-    /// layout): per record, per body, per subinterval, `n_lanes` degrees of `[x, y, z, 0]`, each
-    /// body's series padded with zero high-degree terms to the longest one's length.
+    /// The coefficients in [`crate::math::clenshaw_lanes`]'s layout, the only copy kept: per
+    /// record, per body, per subinterval, `n_lanes` degrees of `[x, y, z, 0]`, each body's
+    /// series padded with zero high-degree terms to the longest one's length.
     lanes: Vec<[f64; 4]>,
     n_lanes: usize,
     /// Index of each body's first subinterval within a record's lanes, and their total.
@@ -254,10 +252,17 @@ impl Ephemeris {
         let sub_base = [0, bodies[0].n_sub, bodies[0].n_sub + bodies[1].n_sub];
         let subs_per_record = sub_base[2] + bodies[2].n_sub;
         let mut lanes = Vec::with_capacity(f.n_records * subs_per_record * n_lanes);
-        for rec in f.coeffs.chunks_exact(f.record_len) {
+        // One record decoded at a time into a reused buffer.
+        let mut values = Vec::with_capacity(f.record_len);
+        for rec in bytes[chebyshev_file::HEADER_LEN..].chunks_exact(8 * f.record_len) {
+            values.clear();
+            values.extend(
+                rec.chunks_exact(8)
+                    .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes"))),
+            );
             for b in &bodies {
                 let n = b.n_coef;
-                for block in rec[b.offset..b.offset + b.n_sub * 3 * n].chunks_exact(3 * n) {
+                for block in values[b.offset..b.offset + b.n_sub * 3 * n].chunks_exact(3 * n) {
                     lanes.extend((0..n_lanes).map(|j| {
                         if j < n {
                             [block[j], block[n + j], block[2 * n + j], 0.0]
@@ -278,7 +283,6 @@ impl Ephemeris {
             end_s: f.end_s,
             record_s: f.record_s,
             n_records: f.n_records,
-            record_len: f.record_len,
             bodies,
             au_km,
             emrat,
@@ -286,7 +290,6 @@ impl Ephemeris {
             gmb_au3_day2,
             clight_km_s,
             denum,
-            coeffs: f.coeffs,
             sub_s: bodies.map(|b| f.record_s / b.n_sub as f64),
             lanes,
             n_lanes,
@@ -431,18 +434,29 @@ impl Ephemeris {
     }
 
     /// The Chebyshev segment of a body at `t` in record `i`: the X, Y and Z coefficients of its
-    /// subinterval, the argument x ∈ [−1, 1] there and the subinterval length (s).
+    /// subinterval (the first `n_coef` of each array, copied from the lanes), their number, the
+    /// argument x ∈ [−1, 1] there and the subinterval length (s).
     #[inline]
-    fn segment(&self, i: usize, body: Body, t: f64) -> ([&[f64]; 3], f64, f64) {
-        let lay = &self.bodies[body as usize];
-        let sub_s = self.sub_s[body as usize];
-        let (k, x) = sub_argument(self.record_offset(i, t), lay.n_sub, sub_s);
-        let n = lay.n_coef;
-        let base = i * self.record_len + lay.offset + k * 3 * n;
-        let c = &self.coeffs[base..base + 3 * n];
-        let (cx, rest) = c.split_at(n);
-        let (cy, cz) = rest.split_at(n);
-        ([cx, cy, cz], x, sub_s)
+    fn segment(
+        &self,
+        i: usize,
+        body: Body,
+        t: f64,
+    ) -> ([[f64; MAX_COEFFICIENTS]; 3], usize, f64, f64) {
+        let b = body as usize;
+        let sub_s = self.sub_s[b];
+        let (k, x) = sub_argument(self.record_offset(i, t), self.bodies[b].n_sub, sub_s);
+        let n = self.bodies[b].n_coef;
+        let base = (i * self.subs_per_record + self.sub_base[b] + k) * self.n_lanes;
+        let lanes = &self.lanes[base..base + n];
+        let c = std::array::from_fn(|axis| {
+            let mut c = [0.0; MAX_COEFFICIENTS];
+            for (c, l) in c.iter_mut().zip(lanes) {
+                *c = l[axis];
+            }
+            c
+        });
+        (c, n, x, sub_s)
     }
 
     /// Position (km) and velocity (km/day) of `body` at `t` from record `i`. The derivative
@@ -460,7 +474,8 @@ impl Ephemeris {
     /// days; case 7B costs 0.8 % more instructions (callgrind, 1 800 s).
     #[inline]
     fn eval_record(&self, i: usize, body: Body, t: f64) -> (Vec3, Vec3) {
-        let ([cx, cy, cz], x, sub_s) = self.segment(i, body, t);
+        let (c, n, x, sub_s) = self.segment(i, body, t);
+        let [cx, cy, cz] = [&c[0][..n], &c[1][..n], &c[2][..n]];
         let pos = crate::math::clenshaw3([cx, cy, cz], x);
         let vel = [cx, cy, cz].map(|c| crate::math::clenshaw_derivative(c, x));
         let dxdt_per_day = 2.0 * SECONDS_PER_DAY / sub_s;
@@ -712,6 +727,35 @@ mod tests {
         match Ephemeris::from_bytes(b, name) {
             Ok(_) => panic!("{name} accepted"),
             Err(e) => e,
+        }
+    }
+
+    /// A sealed file with a non-finite coefficient is refused by the record check, naming the
+    /// record and the value's position in it (the first such one).
+    #[test]
+    fn a_non_finite_coefficient_is_refused_by_record_and_position() {
+        use crate::frames::chebyshev_file::{seal, HEADER_LEN};
+        let orig = std::fs::read(DE405).unwrap();
+        let record_len = crate::frames::chebyshev_file::rd_u32(&orig, 220) as usize;
+        for (record, positions, bad) in [
+            (0, vec![2], f64::NAN),
+            (3, vec![record_len - 1], f64::INFINITY),
+            (7, vec![40, 9], f64::NEG_INFINITY),
+        ] {
+            let mut b = orig.clone();
+            for &k in &positions {
+                let off = HEADER_LEN + 8 * (record * record_len + k);
+                b[off..off + 8].copy_from_slice(&bad.to_le_bytes());
+            }
+            seal(&mut b);
+            let first = positions.iter().min().unwrap();
+            match refused(&b, "nan.bin") {
+                EphemerisError::BadRecord { index, what, .. } => {
+                    assert_eq!(index, record);
+                    assert_eq!(what, format!("non-finite value at position {first}"));
+                }
+                e => panic!("{e}"),
+            }
         }
     }
 

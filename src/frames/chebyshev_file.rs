@@ -132,7 +132,7 @@ impl ContainerError {
     }
 }
 
-/// A validated file: the header's common fields and the records as f64.
+/// A validated file: the header's common fields ([`record_values`] reads its records).
 #[derive(Debug, Clone)]
 pub struct ChebyshevFile {
     pub source: String,
@@ -146,8 +146,16 @@ pub struct ChebyshevFile {
     pub n_records: usize,
     pub record_len: usize,
     pub blocks: Vec<BlockLayout>,
-    /// The records, `n_records × record_len` values.
-    pub coeffs: Vec<f64>,
+}
+
+/// The records of a file [`parse`] accepted, `n_records × record_len` values in file order.
+/// The readers copy what they keep in the layout they evaluate (the ephemeris keeps only its
+/// four-lane copy: a second decoded copy of its 2.9 MB was 716 page faults, ≈ 2 ms of every
+/// Sun/Moon run's start).
+pub fn record_values(bytes: &[u8]) -> impl Iterator<Item = f64> + '_ {
+    bytes[HEADER_LEN..]
+        .chunks_exact(8)
+        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
 }
 
 /// Reads a file bounded (regular files only, at most [`crate::limits::MAX_DATA_FILE_BYTES`]):
@@ -286,26 +294,25 @@ pub fn parse(
         return Err(ContainerError::Checksum { expected, found });
     }
 
-    let coeffs: Vec<f64> = bytes[HEADER_LEN..]
-        .chunks_exact(8)
-        .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
-        .collect();
-    for i in 0..n_records {
-        let r = &coeffs[i * record_len..(i + 1) * record_len];
+    for (i, rec) in bytes[HEADER_LEN..].chunks_exact(8 * record_len).enumerate() {
+        let value = |k: usize| rd_f64(rec, 8 * k);
         let s = start_jd + i as f64 * record_days;
-        if r[0] != s || r[1] != s + record_days {
+        if value(0) != s || value(1) != s + record_days {
             return Err(ContainerError::BadRecord {
                 index: i,
                 what: format!(
                     "spans JD {} .. {}, expected {} .. {}",
-                    r[0],
-                    r[1],
+                    value(0),
+                    value(1),
                     s,
                     s + record_days
                 ),
             });
         }
-        if let Some(k) = r.iter().position(|v| !v.is_finite()) {
+        let finite = |c: &[u8]| f64::from_le_bytes(c.try_into().expect("8 bytes")).is_finite();
+        // Checked whole first (no early exit, so it vectorises), the position only on failure.
+        if !rec.chunks_exact(8).fold(true, |ok, c| ok & finite(c)) {
+            let k = rec.chunks_exact(8).position(|c| !finite(c)).unwrap_or(0);
             return Err(ContainerError::BadRecord {
                 index: i,
                 what: format!("non-finite value at position {k}"),
@@ -323,7 +330,6 @@ pub fn parse(
         n_records,
         record_len,
         blocks: layouts,
-        coeffs,
     })
 }
 

@@ -135,7 +135,7 @@ impl MoonOrientation {
             record_len: f.record_len,
             n_coef: angles.n_coef,
             n_sub: angles.n_sub,
-            coeffs: f.coeffs,
+            coeffs: chebyshev_file::record_values(bytes).collect(),
         })
     }
 
