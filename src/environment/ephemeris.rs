@@ -256,10 +256,7 @@ impl Ephemeris {
         let mut values = Vec::with_capacity(f.record_len);
         for rec in bytes[chebyshev_file::HEADER_LEN..].chunks_exact(8 * f.record_len) {
             values.clear();
-            values.extend(
-                rec.chunks_exact(8)
-                    .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes"))),
-            );
+            values.extend(chebyshev_file::f64s(rec));
             for b in &bodies {
                 let n = b.n_coef;
                 for block in values[b.offset..b.offset + b.n_sub * 3 * n].chunks_exact(3 * n) {

@@ -153,7 +153,12 @@ pub struct ChebyshevFile {
 /// four-lane copy: a second decoded copy of its 2.9 MB was 716 page faults, ≈ 2 ms of every
 /// Sun/Moon run's start).
 pub fn record_values(bytes: &[u8]) -> impl Iterator<Item = f64> + '_ {
-    bytes[HEADER_LEN..]
+    f64s(&bytes[HEADER_LEN..])
+}
+
+/// The little-endian f64 values of `bytes` (a whole number of them; a remainder is ignored).
+pub fn f64s(bytes: &[u8]) -> impl Iterator<Item = f64> + '_ {
+    bytes
         .chunks_exact(8)
         .map(|c| f64::from_le_bytes(c.try_into().expect("8 bytes")))
 }
@@ -309,10 +314,9 @@ pub fn parse(
                 ),
             });
         }
-        let finite = |c: &[u8]| f64::from_le_bytes(c.try_into().expect("8 bytes")).is_finite();
         // Checked whole first (no early exit, so it vectorises), the position only on failure.
-        if !rec.chunks_exact(8).fold(true, |ok, c| ok & finite(c)) {
-            let k = rec.chunks_exact(8).position(|c| !finite(c)).unwrap_or(0);
+        if !f64s(rec).fold(true, |ok, v| ok & v.is_finite()) {
+            let k = f64s(rec).position(|v| !v.is_finite()).unwrap_or(0);
             return Err(ContainerError::BadRecord {
                 index: i,
                 what: format!("non-finite value at position {k}"),
