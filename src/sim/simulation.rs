@@ -181,7 +181,8 @@ struct Models {
     /// the harmonics are evaluated in the Moon's principal-axis frame).
     moon_central: Option<MoonCentral>,
     /// The Earth's field is the only model besides the applied loads (3B and the other
-    /// harmonics-only cases): the RK4 steps' derivative calls take [`Models::field_only_loads`].
+    /// harmonics-only cases; [`Models::only_the_field`]): the RK4 steps' derivative calls take
+    /// [`Models::field_only_loads`].
     field_only: bool,
 }
 
@@ -598,12 +599,12 @@ impl Simulation {
             atmosphere,
             drag_cda_over_m,
             gg_torque,
-            field_only: harmonics.is_some()
-                && moon_central.is_none()
-                && !(sc.third_body.sun || sc.third_body.moon)
-                && atmosphere.is_none()
-                && gg_torque.is_none(),
             moon_central,
+            field_only: false,
+        };
+        let models = Models {
+            field_only: models.only_the_field(),
+            ..models
         };
         let r = Vec3::from(sc.orbit.position_j2000_m);
         let vel = Vec3::from(sc.orbit.velocity_j2000_m_s);
@@ -1394,6 +1395,36 @@ impl Models {
         for t in times {
             self.memo_slot(scratch, t, pn_epoch, need_earth);
         }
+    }
+
+    /// Whether the Earth's field is the only model besides the applied loads (what
+    /// [`Self::field_only`] records), read from the models themselves. Every field is named, so
+    /// a model added to `Models` does not compile until it is classified here.
+    fn only_the_field(&self) -> bool {
+        let Models {
+            mu: _,
+            mp: _,
+            time: _,
+            earth: _,
+            earth_in_derivative,
+            continuous: _,
+            ephemeris: _,
+            sun,
+            moon,
+            gm_sun: _,
+            gm_moon: _,
+            atmosphere,
+            drag_cda_over_m,
+            gg_torque,
+            moon_central,
+            field_only: _,
+        } = self;
+        *earth_in_derivative
+            && !(*sun || *moon)
+            && atmosphere.is_none()
+            && drag_cda_over_m.is_none()
+            && gg_torque.is_none()
+            && moon_central.is_none()
     }
 
     /// The applied forces' acceleration (J2000, m/s²), and the J2000-to-body matrix when a
