@@ -1,0 +1,97 @@
+#!/usr/bin/env python3
+"""How reproducible verify's integration-error estimate is (issue 20's 1 % rule).
+
+verify estimates the RK4 run's integration error as the largest |r_RK4 − r_BS| over the rows,
+against an in-process Bulirsch–Stoer run at rel_tol 1e-14 (abs_tol the scenario's, 1e-12),
+both runs with continuous scheduling when the case holds the atmosphere over a step
+(`src/verify/checks/adaptive.rs`). This script repeats that comparison with the reference's
+tolerance moved by ±10 % (the RK4 run is the same run each time) and prints the estimate at
+each tolerance and how far the Bulirsch–Stoer runs lie from one another: the part of the
+figure that belongs to the reference, not to the run it judges. Not part of CI (a few
+seconds per case).
+"""
+
+import argparse
+import csv
+import itertools
+import math
+import os
+import subprocess
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+BASE_TOL = 1e-14
+
+
+def positions(path):
+    with open(path, newline="") as f:
+        return {float(r["time"]): tuple(float(r["eiPosition_m_" + a]) for a in "XYZ")
+                for r in csv.DictReader(f)}
+
+
+def largest_distance(a, b):
+    common = sorted(set(a) & set(b))
+    assert common, "no common rows"
+    return max(math.dist(a[t], b[t]) for t in common)
+
+
+def scenario(case, tmp, tag, extra):
+    """The case's TOML with `extra` sections appended (the case must not set them itself)."""
+    text = open(os.path.join(ROOT, "cases", f"{case}.toml")).read()
+    for section in ("[earth]", "[integrator]"):
+        assert section not in text, f"case {case} sets {section}: extend this script"
+    path = os.path.join(tmp, f"{case}_{tag}.toml")
+    with open(path, "w") as f:
+        f.write(text + extra)
+    return path
+
+
+def holds_atmosphere(case):
+    """verify's rule: an atmosphere under the default (reference) scheduling is held per step."""
+    text = open(os.path.join(ROOT, "cases", f"{case}.toml")).read()
+    return "[atmosphere]" in text and 'model = "none"' not in text
+
+
+def run(exe, data, scen, out):
+    subprocess.run([exe, "run", "--quiet", "--data-dir", data, "--scenario", scen, "--out", out],
+                   check=True)
+    return positions(out)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--exe", default=os.path.join(ROOT, "target", "release", "sixdof"))
+    ap.add_argument("--data-dir", default=os.path.join(ROOT, "data"))
+    ap.add_argument("--cases", nargs="+", default=["3B", "FULL"])
+    ap.add_argument("--factors", nargs="+", type=float, default=[0.9, 1.0, 1.1],
+                    help="multiples of rel_tol 1e-14 for the Bulirsch–Stoer reference")
+    args = ap.parse_args()
+
+    with tempfile.TemporaryDirectory() as tmp:
+        for case in args.cases:
+            earth = '\n[earth]\nscheduling = "continuous"\n' if holds_atmosphere(case) else ""
+            rk4 = run(args.exe, args.data_dir, scenario(case, tmp, "rk4", earth),
+                      os.path.join(tmp, f"{case}_rk4.csv"))
+            bs = {}
+            for k in args.factors:
+                tol = k * BASE_TOL
+                extra = earth + ('\n[integrator]\nkind = "bulirsch-stoer"\n'
+                                 f"rel_tol = {tol!r}\nabs_tol = 1e-12\n")
+                bs[k] = run(args.exe, args.data_dir, scenario(case, tmp, f"bs{k:g}", extra),
+                            os.path.join(tmp, f"{case}_bs{k:g}.csv"))
+            note = " (both runs continuous scheduling)" if earth else ""
+            print(f"{case}: RK4 (the case's step) against Bulirsch–Stoer{note}, "
+                  f"largest position difference over {len(rk4)} rows")
+            est = {k: largest_distance(rk4, b) for k, b in bs.items()}
+            for k, e in est.items():
+                print(f"  rel_tol {k * BASE_TOL:.3g}: estimate {e:.4e} m")
+            lo, hi = min(est.values()), max(est.values())
+            print(f"  spread of the estimate: {hi / lo - 1:.1%} of its least value")
+            for a, b in itertools.combinations(bs, 2):
+                print(f"  Bulirsch–Stoer {a * BASE_TOL:.3g} against {b * BASE_TOL:.3g}: "
+                      f"{largest_distance(bs[a], bs[b]):.3e} m")
+
+
+if __name__ == "__main__":
+    main()
