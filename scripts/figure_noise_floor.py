@@ -5,8 +5,8 @@ verify estimates the RK4 run's integration error as the largest |r_RK4 − r_BS|
 against an in-process Bulirsch–Stoer run at rel_tol 1e-14 (abs_tol the scenario's, 1e-12),
 both runs with continuous scheduling when the case holds the atmosphere over a step
 (`src/verify/checks/adaptive.rs`). This script repeats that comparison with the reference's
-tolerance moved by ±10 % (the RK4 run is the same run each time) and prints the estimate at
-each tolerance and how far the Bulirsch–Stoer runs lie from one another: the part of the
+tolerance moved by ±10 % and by one ulp either way (the RK4 run is the same run each time) and
+prints the estimate at each tolerance and how far the Bulirsch–Stoer runs lie from one another: the part of the
 figure that belongs to the reference, not to the run it judges. Not part of CI (a few
 seconds per case).
 """
@@ -20,7 +20,7 @@ import subprocess
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-BASE_TOL = 1e-14
+VERIFY_TOL = 1e-14
 
 
 def positions(path):
@@ -64,9 +64,15 @@ def main():
     ap.add_argument("--exe", default=os.path.join(ROOT, "target", "release", "sixdof"))
     ap.add_argument("--data-dir", default=os.path.join(ROOT, "data"))
     ap.add_argument("--cases", nargs="+", default=["3B", "FULL"])
+    ap.add_argument("--base-tol", type=float, default=VERIFY_TOL,
+                    help="the reference's rel_tol (default verify's, 1e-14)")
     ap.add_argument("--factors", nargs="+", type=float, default=[0.9, 1.0, 1.1],
-                    help="multiples of rel_tol 1e-14 for the Bulirsch–Stoer reference")
+                    help="multiples of --base-tol for the Bulirsch–Stoer reference")
     args = ap.parse_args()
+    base = args.base_tol
+    # The tolerance itself one ulp either way: the smallest change the reference can see.
+    tols = sorted({k * base for k in args.factors}
+                  | {math.nextafter(base, 0.0), base, math.nextafter(base, math.inf)})
 
     with tempfile.TemporaryDirectory() as tmp:
         for case in args.cases:
@@ -74,22 +80,22 @@ def main():
             rk4 = run(args.exe, args.data_dir, scenario(case, tmp, "rk4", earth),
                       os.path.join(tmp, f"{case}_rk4.csv"))
             bs = {}
-            for k in args.factors:
-                tol = k * BASE_TOL
+            for tol in tols:
                 extra = earth + ('\n[integrator]\nkind = "bulirsch-stoer"\n'
                                  f"rel_tol = {tol!r}\nabs_tol = 1e-12\n")
-                bs[k] = run(args.exe, args.data_dir, scenario(case, tmp, f"bs{k:g}", extra),
-                            os.path.join(tmp, f"{case}_bs{k:g}.csv"))
+                bs[tol] = run(args.exe, args.data_dir, scenario(case, tmp, f"bs{tol!r}", extra),
+                              os.path.join(tmp, f"{case}_bs{tol!r}.csv"))
             note = " (both runs continuous scheduling)" if earth else ""
             print(f"{case}: RK4 (the case's step) against Bulirsch–Stoer{note}, "
                   f"largest position difference over {len(rk4)} rows")
-            est = {k: largest_distance(rk4, b) for k, b in bs.items()}
-            for k, e in est.items():
-                print(f"  rel_tol {k * BASE_TOL:.3g}: estimate {e:.4e} m")
+            est = {tol: largest_distance(rk4, b) for tol, b in bs.items()}
+            for tol, e in est.items():
+                mark = "  (verify's)" if tol == VERIFY_TOL else ""
+                print(f"  rel_tol {tol!r}: estimate {e:.4e} m{mark}")
             lo, hi = min(est.values()), max(est.values())
             print(f"  spread of the estimate: {hi / lo - 1:.1%} of its least value")
             for a, b in itertools.combinations(bs, 2):
-                print(f"  Bulirsch–Stoer {a * BASE_TOL:.3g} against {b * BASE_TOL:.3g}: "
+                print(f"  Bulirsch–Stoer {a!r} against {b!r}: "
                       f"{largest_distance(bs[a], bs[b]):.3e} m")
 
 
