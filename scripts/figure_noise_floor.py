@@ -6,9 +6,9 @@ against an in-process Bulirsch–Stoer run at rel_tol 1e-14 (abs_tol the scenari
 both runs with continuous scheduling when the case holds the atmosphere over a step
 (`src/verify/checks/adaptive.rs`). This script repeats that comparison with the reference's
 tolerance moved by ±10 % and by one ulp either way (the RK4 run is the same run each time) and
-prints the estimate at each tolerance and how far the Bulirsch–Stoer runs lie from one another: the part of the
-figure that belongs to the reference, not to the run it judges. Not part of CI (a few
-seconds per case).
+prints the estimate at each tolerance and how far the Bulirsch–Stoer runs lie from one another:
+the part of the figure that belongs to the reference, not to the run it judges. Not part of CI
+(a few seconds per case).
 """
 
 import argparse
@@ -18,6 +18,7 @@ import math
 import os
 import subprocess
 import tempfile
+import tomllib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 VERIFY_TOL = 1e-14
@@ -35,21 +36,28 @@ def largest_distance(a, b):
     return max(math.dist(a[t], b[t]) for t in common)
 
 
-def scenario(case, tmp, tag, extra):
-    """The case's TOML with `extra` sections appended (the case must not set them itself)."""
+def read_case(case):
+    """The case's TOML text and its parsed tables (the case must not set the sections this
+    script appends)."""
     text = open(os.path.join(ROOT, "cases", f"{case}.toml")).read()
-    for section in ("[earth]", "[integrator]"):
-        assert section not in text, f"case {case} sets {section}: extend this script"
+    table = tomllib.loads(text)
+    for section in ("earth", "integrator"):
+        assert section not in table, f"case {case} sets [{section}]: extend this script"
+    return text, table
+
+
+def holds_atmosphere(table):
+    """verify's rule (`holds_atmosphere` in `src/verify/checks/adaptive.rs`): an atmosphere
+    under the reference scheduling (the default; the case sets no [earth]) is held per step."""
+    return table.get("atmosphere", {}).get("model", "none") != "none"
+
+
+def scenario(text, case, tmp, tag, extra):
+    """The case's TOML with `extra` sections appended."""
     path = os.path.join(tmp, f"{case}_{tag}.toml")
     with open(path, "w") as f:
         f.write(text + extra)
     return path
-
-
-def holds_atmosphere(case):
-    """verify's rule: an atmosphere under the default (reference) scheduling is held per step."""
-    text = open(os.path.join(ROOT, "cases", f"{case}.toml")).read()
-    return "[atmosphere]" in text and 'model = "none"' not in text
 
 
 def run(exe, data, scen, out):
@@ -76,14 +84,16 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         for case in args.cases:
-            earth = '\n[earth]\nscheduling = "continuous"\n' if holds_atmosphere(case) else ""
-            rk4 = run(args.exe, args.data_dir, scenario(case, tmp, "rk4", earth),
+            text, table = read_case(case)
+            earth = '\n[earth]\nscheduling = "continuous"\n' if holds_atmosphere(table) else ""
+            rk4 = run(args.exe, args.data_dir, scenario(text, case, tmp, "rk4", earth),
                       os.path.join(tmp, f"{case}_rk4.csv"))
             bs = {}
             for tol in tols:
                 extra = earth + ('\n[integrator]\nkind = "bulirsch-stoer"\n'
                                  f"rel_tol = {tol!r}\nabs_tol = 1e-12\n")
-                bs[tol] = run(args.exe, args.data_dir, scenario(case, tmp, f"bs{tol!r}", extra),
+                scen = scenario(text, case, tmp, f"bs{tol!r}", extra)
+                bs[tol] = run(args.exe, args.data_dir, scen,
                               os.path.join(tmp, f"{case}_bs{tol!r}.csv"))
             note = " (both runs continuous scheduling)" if earth else ""
             print(f"{case}: RK4 (the case's step) against Bulirsch–Stoer{note}, "

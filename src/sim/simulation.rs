@@ -582,7 +582,7 @@ impl Simulation {
             .drag
             .enabled
             .then(|| sc.drag.cd * sc.drag.area_m2 / sc.vehicle.mass_kg);
-        let models = Models {
+        let mut models = Models {
             // The central μ: the field's when harmonics are on (outputs and the central-field
             // torque use the same μ as the gravity).
             mu: harmonics.as_ref().map_or(mu, |h| h.gm()),
@@ -602,10 +602,7 @@ impl Simulation {
             moon_central,
             field_only: false,
         };
-        let models = Models {
-            field_only: models.only_the_field(),
-            ..models
-        };
+        models.field_only = models.only_the_field();
         let r = Vec3::from(sc.orbit.position_j2000_m);
         let vel = Vec3::from(sc.orbit.velocity_j2000_m_s);
         let (t_body, w) = initial_attitude_state(&sc);
